@@ -1,0 +1,31 @@
+# bipedga: the targets README and CI use. `make demo` and `make test` set everything up themselves.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: install demo test lint bench clean
+
+$(STAMP): pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+install: $(STAMP)  ## create .venv and install bipedga with its test extras
+
+demo: $(STAMP)  ## evolve the quick demo experiment (about 2 minutes on 2 cores), then plot it
+	$(BIN)/bipedga evolve experiments/quick.yaml --out runs/quick --overwrite
+	$(BIN)/bipedga plot runs/quick --out runs/quick/figures
+
+test: $(STAMP)  ## run the whole test suite
+	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check bipedga tests benchmarks
+
+bench: $(STAMP)  ## throughput benchmark: ratios against the bare physics
+	$(BIN)/python benchmarks/throughput.py
+
+clean:
+	rm -rf $(VENV) runs .pytest_cache

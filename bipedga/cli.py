@@ -1,0 +1,163 @@
+"""The `bipedga` command line: thin commands that hand off to the library and print with Rich."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.table import Table
+
+from bipedga import __version__
+from bipedga.errors import BipedgaError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Evolve neural rhythm generators for a 5-link, 6-DOF biped (Paul's bilateral decoupling).")
+console = Console()
+err_console = Console(stderr=True)
+
+
+def _fail(message: str, code: int = 1) -> None:
+    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def _version(value: bool) -> None:
+    if value:
+        console.print(f"bipedga {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                      help="Print the version and exit.")) -> None:
+    """bipedga: rerun, inspect and extend the bilaterally decoupled biped experiment."""
+
+
+def _spec_with(spec_path: Path, **run_overrides):
+    from bipedga.spec import load_spec
+
+    spec = load_spec(spec_path)
+    run = {k: v for k, v in run_overrides.items() if k in ("seed", "replicates", "workers", "executor", "scheduler") and v is not None}
+    ga = {"generations": run_overrides.get("generations")} if run_overrides.get("generations") is not None else {}
+    if run or ga:
+        spec = spec.with_overrides(run=run, ga=ga)
+    return spec
+
+
+@app.command()
+def validate(spec_path: Path = typer.Argument(..., metavar="SPEC", help="Experiment spec (YAML).")) -> None:
+    """Check a spec and print every resolved value."""
+    from bipedga.controller import architecture
+    from bipedga.spec import dump_spec
+
+    spec = _spec_with(spec_path)
+    console.print(dump_spec(spec), highlight=False, end="")
+    a = architecture(spec.controller)
+    console.print(f"[green]ok[/]: {spec_path} ({a.controller.value}: {a.n_weights} weights, genome length {a.genome_length})")
+
+
+@app.command()
+def evolve(
+    spec_path: Path = typer.Argument(..., metavar="SPEC", help="Experiment spec (YAML)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Run directory (default: runs/<spec name>)."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-w", help="Worker processes (overrides run.workers)."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Run seed (overrides run.seed)."),
+    replicates: Optional[int] = typer.Option(None, "--replicates", help="Replicates (overrides run.replicates)."),
+    generations: Optional[int] = typer.Option(None, "--generations", help="Generations (overrides ga.generations)."),
+    executor: Optional[str] = typer.Option(None, "--executor", help="'local' or 'dask' (overrides run.executor)."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing run directory."),
+    resume: bool = typer.Option(False, "--resume", help="Continue the unfinished replicates in --out."),
+) -> None:
+    """Evolve controllers as the spec says; every generation goes to RUN_DIR as HDF5."""
+    from bipedga.spec import load_spec
+
+    spec = _spec_with(spec_path, seed=seed, replicates=replicates, workers=workers, generations=generations,
+                      executor=executor, scheduler=scheduler)
+    run_dir = out or Path("runs") / spec.name
+    if resume and (run_dir / "spec.yaml").is_file() and not any(v is not None for v in (seed, replicates, generations)):
+        # The run's own spec is authoritative; only where evaluations run may change.
+        stored = load_spec(run_dir / "spec.yaml")
+        spec = stored.with_overrides(run={k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None})
+    _run_evolution(spec, run_dir, overwrite=overwrite, resume=resume)
+
+
+@app.command()
+def resume(
+    run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="Run directory of an unfinished run."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-w", help="Worker processes."),
+    executor: Optional[str] = typer.Option(None, "--executor", help="'local' or 'dask'."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address."),
+) -> None:
+    """Continue every unfinished replicate of RUN_DIR from its last complete generation."""
+    from bipedga.spec import load_spec
+
+    if not (run_dir / "spec.yaml").is_file():
+        _fail(f"{run_dir}: no run to resume (spec.yaml missing)")
+    spec = load_spec(run_dir / "spec.yaml")
+    over = {k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None}
+    if over:
+        spec = spec.with_overrides(run=over)
+    _run_evolution(spec, run_dir, overwrite=False, resume=True)
+
+
+def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
+    from bipedga.evolve import GenerationStatus, evolve as run_evolve, prepare_run_dir
+    from bipedga.executor import make_executor
+
+    prepare_run_dir(run_dir, spec, overwrite=overwrite, resume=resume)
+    executor = make_executor(spec.run)
+    console.print(f"[bold]bipedga {__version__}[/] evolving [cyan]{spec.name}[/] ({spec.controller.value}) "
+                  f"into {run_dir} on a {executor.description}", highlight=False)
+    total = spec.run.replicates * spec.ga.generations
+    stats = {"evals": 0, "t0": time.perf_counter()}
+    progress = Progress(TextColumn("[bold]{task.fields[rep]}[/] gen {task.fields[gen]}"), BarColumn(),
+                        TextColumn("best {task.fields[best]}  mean {task.fields[mean]}  {task.fields[rate]} evals/s"),
+                        TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(), console=console,
+                        disable=not console.is_terminal)
+    task = progress.add_task("evolve", total=total, rep="-", gen="-", best="-", mean="-", rate="-")
+
+    def report(s: GenerationStatus) -> None:
+        stats["evals"] += s.evaluations
+        rate = s.evaluations / s.seconds if s.seconds > 0 else 0.0
+        progress.update(task, completed=s.replicate * spec.ga.generations + s.generation + 1,
+                        rep=f"replicate {s.replicate + 1}/{s.replicates}", gen=f"{s.generation + 1}/{s.generations}",
+                        best=f"{s.best:7.3f}", mean=f"{s.mean:7.3f}", rate=f"{rate:6.1f}")
+        if not console.is_terminal and (s.generation % 10 == 0 or s.generation + 1 == s.generations):
+            console.print(f"replicate {s.replicate + 1}/{s.replicates} generation {s.generation + 1}/{s.generations}: "
+                          f"best {s.best:.3f} ul, mean {s.mean:.3f} ul, {rate:.1f} evals/s", highlight=False)
+
+    try:
+        with progress:
+            summaries = run_evolve(spec, run_dir, executor, report, resume=resume)
+    except KeyboardInterrupt:
+        _fail(f"interrupted; finished generations are saved. Continue with: bipedga resume {run_dir}", 130)
+    finally:
+        executor.close()
+    elapsed = time.perf_counter() - stats["t0"]
+    table = Table(title=f"{spec.name}: {spec.controller.value}")
+    for col in ("replicate", "generations", "best fitness (ul)", "found in generation", "status"):
+        table.add_column(col, justify="right")
+    for s in summaries:
+        table.add_row(str(s.replicate), str(s.generations), f"{s.best_fitness:.3f}", str(s.best_generation), s.status)
+    console.print(table)
+    console.print(f"{stats['evals']} evaluations in {elapsed:.1f} s ({stats['evals'] / max(elapsed, 1e-9):.1f} evals/s); "
+                  f"best champion: {run_dir / 'best.h5'}", highlight=False)
+
+
+def run() -> None:
+    """Console-script entry point: BipedgaError becomes one line on stderr and exit code 1."""
+    try:
+        app()
+    except BipedgaError as exc:
+        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    run()

@@ -1,0 +1,173 @@
+"""One evaluation of one genome: build the body, hold the initial commands, let the networks walk, stop early.
+
+Per step t: read the sensors (state after step t-1), compute the desired angles (the genome's
+initial commands for the first `initial_command_steps` steps, the networks after), command the
+velocity-proportional actuators, step the physics, then check the stop conditions.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bipedga import controller as ctl
+from bipedga.body import JOINT_NAMES, build_urdf, joint_ranges, morphology_from_genes
+from bipedga.sim import World, process_world
+from bipedga.spec import Spec
+
+STOP_REASONS: tuple[str, ...] = ("completed", "fall", "twist", "airborne", "unstable")
+COMPLETED, FALL, TWIST, AIRBORNE, UNSTABLE = range(len(STOP_REASONS))
+
+#: Trajectory datasets and their per-step shapes (the champion-file layout).
+TRAJECTORY_FIELDS: dict[str, tuple[int, ...]] = {
+    "time": (), "waist_position": (3,), "waist_orientation": (4,), "yaw": (),
+    "joint_angle": (6,), "joint_velocity": (6,), "joint_target": (6,), "motor_output": (6,),
+    "foot_contact": (2,), "foot_position": (2, 3),
+}
+
+
+@dataclass
+class Disturbance:
+    """Optional perturbations for robustness tests; none of them is used during evolution."""
+
+    pushes: dict[int, tuple[float, float, float]] = field(default_factory=dict)  # step -> force on the waist
+    sensor_noise: float = 0.0  # std of Gaussian noise added to the scaled joint-angle sensors
+    slope: float = 0.0  # ground slope, rad (positive: walking uphill), made by tilting gravity
+    seed: int = 0
+
+
+@dataclass
+class EpisodeResult:
+    fitness: float
+    steps: int
+    stop_reason: int
+    trajectory: dict[str, np.ndarray] | None = None
+
+    @property
+    def stop_name(self) -> str:
+        return STOP_REASONS[self.stop_reason]
+
+
+def yaw_of(q: tuple[float, float, float, float]) -> float:
+    x, y, z, w = q
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def fall_height(spec: Spec) -> float:
+    return spec.body.knee_height if spec.episode.fall_height is None else spec.episode.fall_height
+
+
+def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | None = None,
+             world: World | None = None, disturbance: Disturbance | None = None,
+             on_step=None) -> EpisodeResult:
+    """Simulate one genome; fitness is the waist's forward distance (ul) along the initial heading."""
+    arch = ctl.architecture(spec.controller)
+    parts = ctl.split_genome(genome, spec.controller)
+    morph = morphology_from_genes(parts.morphology, spec.body)
+    ranges = joint_ranges(spec.body)
+    net = ctl.Network(arch, parts.weights)
+    initial_targets = ctl.to_range(parts.initial, ranges)
+    n_steps = spec.episode.steps if steps is None else steps
+    ep = spec.episode
+    kp, tau = spec.actuator.kp, spec.actuator.max_torque
+    min_z, max_yaw = fall_height(spec), ep.max_yaw
+
+    world = world or process_world()
+    slope = disturbance.slope if disturbance is not None else 0.0
+    world.build(spec, build_urdf(spec.body, morph, tau), visual_ground=on_step is not None, slope=slope)
+    noise_rng = np.random.default_rng(disturbance.seed) if disturbance is not None and disturbance.sensor_noise else None
+    pushes = disturbance.pushes if disturbance is not None else {}
+
+    state = world.read()
+    x0 = state.position[0]
+    yaw0 = yaw_of(state.orientation)
+    need_feet = arch.uses_global_sensors or record
+    feet0 = world.foot_positions() if need_feet else None
+    traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
+    hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
+
+    reason = COMPLETED
+    t = 0
+    dt = spec.physics.time_step
+    feet = feet0
+    motor = parts.initial
+    for t in range(n_steps):
+        if t < ep.initial_command_steps:
+            targets = initial_targets
+        else:
+            scaled = np.clip(ctl.from_range(state.angles, ranges), -1.0, 1.0)
+            if noise_rng is not None:
+                scaled = np.clip(scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6), -1.0, 1.0)
+            touch = np.where(state.contact, 1.0, -1.0)
+            if arch.uses_global_sensors:
+                wo = min(abs(yaw_of(state.orientation) - yaw0), max_yaw)
+                x = ctl.network_inputs(arch, scaled, touch, wo, state.position[0] - x0, feet[:, 0] - feet0[:, 0])
+            else:
+                x = ctl.network_inputs(arch, scaled, touch)
+            motor = net.step(x)
+            targets = ctl.to_range(motor, ranges)
+        world.drive((kp * (targets - state.angles)).tolist(), tau)
+        if t in pushes:
+            world.apply_push(pushes[t])
+        world.step()
+        state = world.read()
+        if need_feet:
+            feet = world.foot_positions()
+        if on_step is not None:
+            on_step(world, t, state)
+
+        if record:
+            traj["time"][t] = (t + 1) * dt
+            traj["waist_position"][t] = state.position
+            traj["waist_orientation"][t] = state.orientation
+            traj["yaw"][t] = yaw_of(state.orientation)
+            traj["joint_angle"][t] = state.angles
+            traj["joint_velocity"][t] = state.velocities
+            traj["joint_target"][t] = targets
+            traj["motor_output"][t] = motor
+            traj["foot_contact"][t] = state.contact
+            traj["foot_position"][t] = feet
+            hidden_log[t] = net.hidden.reshape(-1)
+
+        z = state.position[2]
+        if not (math.isfinite(z) and math.isfinite(state.position[0]) and np.isfinite(state.angles).all()) or abs(z) > 1e3:
+            reason = UNSTABLE
+            break
+        if z < min_z:
+            reason = FALL
+            break
+        if abs(yaw_of(state.orientation) - yaw0) > max_yaw:
+            reason = TWIST
+            break
+        if t + 1 > ep.airborne_check_from and not (state.contact[0] or state.contact[1]):
+            reason = AIRBORNE
+            break
+
+    steps_run = t + 1 if n_steps > 0 else 0
+    fitness = 0.0 if reason == UNSTABLE else float(state.position[0] - x0)
+    if record:
+        traj = {k: v[:steps_run] for k, v in traj.items()}
+        traj["hidden"] = hidden_log[:steps_run]
+    return EpisodeResult(fitness, steps_run, reason, traj)
+
+
+def evaluate_chunk(spec: Spec, genomes: np.ndarray) -> np.ndarray:
+    """Evaluate several genomes in this process; returns an (n, 3) array of fitness, steps, stop reason.
+
+    This is the unit of work the executors ship to workers: plain arrays in, plain arrays out.
+    """
+    out = np.zeros((len(genomes), 3))
+    for i, g in enumerate(genomes):
+        r = evaluate(spec, g)
+        out[i] = (r.fitness, r.steps, r.stop_reason)
+    return out
+
+
+def record_champion(spec: Spec, genome: np.ndarray, steps: int | None = None) -> EpisodeResult:
+    """Evaluate with the full trajectory recorded (a picklable function for executors)."""
+    return evaluate(spec, genome, record=True, steps=steps)
+
+
+__all__ = ["JOINT_NAMES", "STOP_REASONS", "EpisodeResult", "Disturbance", "evaluate", "evaluate_chunk", "record_champion"]

@@ -1,0 +1,197 @@
+"""The evolutionary run: replicates of the GA, evaluations through an executor, every generation stored.
+
+`evolve` never prints: it reports each finished generation to a `progress` callback.
+"""
+
+from __future__ import annotations
+
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from bipedga import controller as ctl
+from bipedga import episode, ga, store
+from bipedga.errors import BipedgaError
+from bipedga.executor import Executor
+from bipedga.spec import Spec, dump_spec, load_spec
+
+
+@dataclass
+class GenerationStatus:
+    """What `progress` receives after each generation."""
+
+    replicate: int
+    replicates: int
+    generation: int
+    generations: int
+    best: float
+    mean: float
+    evaluations: int  # evaluated in this generation (the kept genomes are not re-evaluated)
+    seconds: float  # wall time of this generation
+
+
+@dataclass
+class ReplicateSummary:
+    replicate: int
+    generations: int
+    best_fitness: float
+    best_generation: int
+    status: str
+
+
+def replicate_dir(run_dir: Path, replicate: int) -> Path:
+    return Path(run_dir) / f"replicate-{replicate:02d}"
+
+
+def evaluate_population(spec: Spec, genomes: np.ndarray, executor: Executor) -> np.ndarray:
+    """(n, 3) fitness, steps, stop reason for every genome, in order."""
+    if len(genomes) == 0:
+        return np.zeros((0, 3))
+    n = spec.run.chunk_size
+    tasks = [(spec, genomes[i : i + n]) for i in range(0, len(genomes), n)]
+    return np.concatenate(executor.map(episode.evaluate_chunk, tasks))
+
+
+def _record(spec: Spec, genome: np.ndarray, fitness: float, executor: Executor) -> episode.EpisodeResult:
+    result = executor.map(episode.record_champion, [(spec, genome)])[0]
+    if result.fitness != fitness:
+        raise BipedgaError(f"determinism broken: champion re-run gave fitness {result.fitness!r}, "
+                           f"its evaluation gave {fitness!r}")
+    return result
+
+
+def _champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarray,
+                   result: episode.EpisodeResult) -> store.Champion:
+    return store.Champion(dump_spec(spec), spec.controller.value, spec.run.seed, replicate, generation,
+                          result.fitness, result.steps, result.stop_reason, genome, result.trajectory)
+
+
+def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
+                  progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False) -> ReplicateSummary:
+    """Evolve one replicate to spec.ga.generations, continuing a stored one when `resume`."""
+    rep_dir.mkdir(parents=True, exist_ok=True)
+    path = rep_dir / "evolution.h5"
+    length = ctl.architecture(spec.controller).genome_length
+    gas = spec.ga
+    if resume and path.exists():
+        writer = store.EvolutionWriter.reopen(path)
+        stored_hash = str(writer.f.attrs.get("spec_hash", ""))
+        if stored_hash != spec.science_hash():
+            writer.close()
+            raise BipedgaError(f"{path}: stored run used a different spec (hash {stored_hash}, now {spec.science_hash()}); "
+                               "resume with the run's own spec.yaml")
+    else:
+        attrs = {"spec": dump_spec(spec), "spec_hash": spec.science_hash(), "seed": spec.run.seed,
+                 "replicate": replicate, "controller": spec.controller.value}
+        writer = store.EvolutionWriter.create(path, attrs, gas.population, length)
+    try:
+        start = writer.generations_complete
+        if start > 0:
+            genomes, fitness, steps, reasons = writer.last_generation()
+            champ_genome = genomes[ga.rank(fitness)[0]].copy()
+        else:
+            genomes = fitness = steps = reasons = champ_genome = None
+        best_traj: dict | None = None
+        for g in range(start, gas.generations):
+            t0 = time.perf_counter()
+            rng = ga.generation_rng(spec.run.seed, replicate, g)
+            if g == 0:
+                genomes = ga.initial_population(rng, gas, length)
+                res = evaluate_population(spec, genomes, executor)
+                fitness, steps, reasons = res[:, 0], res[:, 1].astype(np.int32), res[:, 2].astype(np.int8)
+                n_eval = len(genomes)
+            else:
+                off = ga.next_generation(rng, genomes, fitness, gas)
+                res = evaluate_population(spec, off.new, executor)
+                fitness = np.concatenate([fitness[off.kept], res[:, 0]])
+                steps = np.concatenate([steps[off.kept], res[:, 1].astype(np.int32)])
+                reasons = np.concatenate([reasons[off.kept], res[:, 2].astype(np.int8)])
+                genomes = off.genomes
+                n_eval = off.n_new
+            champ = int(ga.rank(fitness)[0])
+            changed = champ_genome is None or not np.array_equal(genomes[champ], champ_genome)
+            traj = None
+            if changed or (spec.record.champion_trajectories == "all" and best_traj is None):
+                result = _record(spec, genomes[champ], float(fitness[champ]), executor)
+                best_traj = result.trajectory
+                store.write_champion(rep_dir / "best.h5", _champion_file(spec, replicate, g, genomes[champ], result))
+            mode = spec.record.champion_trajectories
+            if mode == "all" or (mode == "changed" and changed):
+                traj = best_traj
+            champ_genome = genomes[champ].copy()
+            writer.append(g, genomes, fitness, steps, reasons, champ, traj)
+            if progress is not None:
+                progress(GenerationStatus(replicate, spec.run.replicates, g, gas.generations, float(fitness[champ]),
+                                          float(np.mean(fitness)), n_eval, time.perf_counter() - t0))
+        writer.set_status("complete")
+        champ = int(ga.rank(fitness)[0])
+        return ReplicateSummary(replicate, gas.generations, float(fitness[champ]),
+                                int(store.read_champion(rep_dir / "best.h5", with_trajectory=False).generation), "complete")
+    except KeyboardInterrupt:
+        writer.set_status("interrupted")
+        raise
+    except BaseException:
+        writer.set_status("failed")
+        raise
+    finally:
+        writer.close()
+
+
+def prepare_run_dir(run_dir: Path, spec: Spec, overwrite: bool = False, resume: bool = False) -> None:
+    """Create the run directory and its spec.yaml, refusing to clobber an existing run."""
+    run_dir = Path(run_dir)
+    if resume:
+        if not (run_dir / "spec.yaml").is_file():
+            raise BipedgaError(f"{run_dir}: no run to resume (spec.yaml missing)")
+        stored = load_spec(run_dir / "spec.yaml")
+        if stored.science_hash() != spec.science_hash():
+            diff = _first_difference(stored, spec)
+            raise BipedgaError(f"{run_dir}: cannot resume with a changed spec ({diff}); use the run's own spec.yaml")
+        return
+    if run_dir.exists() and any(run_dir.iterdir()):
+        if not overwrite:
+            raise BipedgaError(f"{run_dir}: run directory exists; pass --overwrite to replace it or --resume to continue it")
+        shutil.rmtree(run_dir)
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / "spec.yaml").write_text(dump_spec(spec))
+    except OSError as exc:
+        raise BipedgaError(f"{run_dir}: cannot write the run directory: {exc.strerror or exc}") from None
+
+
+def _first_difference(a: Spec, b: Spec) -> str:
+    da, db = a.model_dump(mode="json"), b.model_dump(mode="json")
+    for section in da:
+        if section in ("run", "name"):
+            continue
+        if isinstance(da[section], dict):
+            for k in da[section]:
+                if da[section][k] != db[section][k]:
+                    return f"{section}.{k} was {da[section][k]!r}, now {db[section][k]!r}"
+        elif da[section] != db[section]:
+            return f"{section} was {da[section]!r}, now {db[section]!r}"
+    return f"run.seed was {a.run.seed}, now {b.run.seed}"
+
+
+def evolve(spec: Spec, run_dir: Path, executor: Executor,
+           progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False) -> list[ReplicateSummary]:
+    """Run every replicate into run_dir (prepared by `prepare_run_dir`) and write the overall best.h5."""
+    run_dir = Path(run_dir)
+    summaries = []
+    for r in range(spec.run.replicates):
+        rep = replicate_dir(run_dir, r)
+        if resume and (rep / "evolution.h5").exists():
+            done = store.read_evolution(rep / "evolution.h5")
+            if done.attrs.get("status") == "complete" and done.generations >= spec.ga.generations:
+                summaries.append(ReplicateSummary(r, done.generations, float(done.champion_fitness[-1]),
+                                                  int(np.argmax(done.champion_fitness == done.champion_fitness[-1])), "complete"))
+                continue
+        summaries.append(run_replicate(spec, r, rep, executor, progress, resume=resume))
+    best = max(summaries, key=lambda s: s.best_fitness)
+    shutil.copyfile(replicate_dir(run_dir, best.replicate) / "best.h5", run_dir / "best.h5.tmp")
+    (run_dir / "best.h5.tmp").replace(run_dir / "best.h5")
+    return summaries

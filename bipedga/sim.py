@@ -1,0 +1,155 @@
+"""PyBullet client handling: one headless client per process, the world built afresh for every episode.
+
+This is the only module that imports pybullet. The world is rebuilt (resetSimulation and a
+fresh load) for every evaluation, because PyBullet's saveState/restoreState does not restore
+every cache and breaks bit-for-bit determinism.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height
+from bipedga.spec import Spec
+
+
+@dataclass
+class BodyState:
+    """What the sensors and stop checks read after a step."""
+
+    angles: np.ndarray  # (6,)
+    velocities: np.ndarray  # (6,)
+    position: tuple[float, float, float]  # waist centre of mass
+    orientation: tuple[float, float, float, float]  # waist quaternion (x, y, z, w)
+    contact: tuple[bool, bool]  # left, right foot on the ground
+
+
+class World:
+    """A headless PyBullet client that builds one biped on a plane per episode."""
+
+    def __init__(self, gui: bool = False) -> None:
+        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        if self.client < 0:
+            raise RuntimeError("could not connect to PyBullet")
+        self._urdf_dir = tempfile.mkdtemp(prefix="bipedga-urdf-")
+        self._urdf_cache: dict[str, str] = {}
+        self.robot = -1
+        self.ground = -1
+
+    # -- building -----------------------------------------------------------------
+    def _urdf_file(self, urdf_text: str) -> str:
+        # PyBullet loads URDF from files only; identical bodies share one file per process.
+        path = self._urdf_cache.get(urdf_text)
+        if path is None:
+            path = os.path.join(self._urdf_dir, f"biped-{len(self._urdf_cache)}.urdf")
+            Path(path).write_text(urdf_text)
+            if len(self._urdf_cache) > 4096:
+                self._urdf_cache.clear()
+            self._urdf_cache[urdf_text] = path
+        return path
+
+    def build(self, spec: Spec, urdf_text: str, visual_ground: bool = False, slope: float = 0.0) -> None:
+        """A fresh world: plane and biped at the start pose, every joint at 0 and at rest.
+
+        A slope (rad, positive uphill along +x) tilts gravity instead of the ground, so the
+        ground stays the plane z = 0 and distances stay measured along it.
+        """
+        c = self.client
+        ph = spec.physics
+        pb.resetSimulation(physicsClientId=c)
+        pb.setGravity(-ph.gravity * math.sin(slope), 0, -ph.gravity * math.cos(slope), physicsClientId=c)
+        pb.setPhysicsEngineParameter(fixedTimeStep=ph.time_step, numSolverIterations=ph.solver_iterations,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        visual = -1
+        if visual_ground:
+            visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[500, 500, 0.001], rgbaColor=[0.55, 0.6, 0.55, 1],
+                                          visualFramePosition=[0, 0, -0.001], physicsClientId=c)
+        self.ground = pb.createMultiBody(0, plane, visual, physicsClientId=c)
+        pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution, physicsClientId=c)
+
+        flags = pb.URDF_USE_INERTIA_FROM_FILE
+        if spec.body.self_collision:
+            flags |= pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
+        self.robot = pb.loadURDF(self._urdf_file(urdf_text), [0, 0, start_height(spec.body)], [0, 0, 0, 1],
+                                 flags=flags, physicsClientId=c)
+        names = {}
+        for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
+            info = pb.getJointInfo(self.robot, j, physicsClientId=c)
+            names[info[1].decode()] = j
+            names[info[12].decode()] = j  # child link name -> its index
+        self.joints = [names[n] for n in JOINT_NAMES]
+        self.feet = [names[n] for n in FOOT_LINKS]
+        for link in [-1] + list(range(pb.getNumJoints(self.robot, physicsClientId=c))):
+            # Friction combines as a product in Bullet: the body's 1.0 leaves the ground's value.
+            pb.changeDynamics(self.robot, link, lateralFriction=1.0, restitution=ph.restitution,
+                              linearDamping=ph.linear_damping, angularDamping=ph.angular_damping,
+                              jointDamping=0.0, physicsClientId=c)
+        # Turn off PyBullet's default velocity motors; bipedga drives every joint itself each step.
+        pb.setJointMotorControlArray(self.robot, self.joints, pb.VELOCITY_CONTROL, targetVelocities=[0.0] * 6,
+                                     forces=[0.0] * 6, physicsClientId=c)
+
+    # -- stepping -----------------------------------------------------------------
+    def drive(self, target_velocities: list[float], max_torque: float) -> None:
+        """Eq. (1): each joint moves at its commanded velocity unless that needs more than max_torque."""
+        pb.setJointMotorControlArray(self.robot, self.joints, pb.VELOCITY_CONTROL,
+                                     targetVelocities=target_velocities, forces=[max_torque] * 6,
+                                     physicsClientId=self.client)
+
+    def step(self) -> None:
+        pb.stepSimulation(physicsClientId=self.client)
+
+    def read(self) -> BodyState:
+        c = self.client
+        js = pb.getJointStates(self.robot, self.joints, physicsClientId=c)
+        pos, orn = pb.getBasePositionAndOrientation(self.robot, physicsClientId=c)
+        left = right = False
+        fl, fr = self.feet
+        for cp in pb.getContactPoints(self.robot, self.ground, physicsClientId=c):
+            if cp[3] == fl:
+                left = True
+            elif cp[3] == fr:
+                right = True
+        return BodyState(np.array([s[0] for s in js]), np.array([s[1] for s in js]), pos, orn, (left, right))
+
+    def foot_positions(self) -> np.ndarray:
+        """(2, 3) world positions of the feet's centres."""
+        ls = pb.getLinkStates(self.robot, self.feet, physicsClientId=self.client)
+        return np.array([s[0] for s in ls])
+
+    def apply_push(self, force: tuple[float, float, float]) -> None:
+        """A force on the waist's centre of mass for the next step only."""
+        pos, _ = pb.getBasePositionAndOrientation(self.robot, physicsClientId=self.client)
+        pb.applyExternalForce(self.robot, -1, force, pos, pb.WORLD_FRAME, physicsClientId=self.client)
+
+    def render(self, target: tuple[float, float, float], width: int, height: int,
+               distance: float = 9.0, yaw: float = 60.0, pitch: float = -20.0) -> np.ndarray:
+        """An RGB frame from a camera looking at `target` (TinyRenderer, works headless)."""
+        c = self.client
+        view = pb.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2, physicsClientId=c)
+        proj = pb.computeProjectionMatrixFOV(50, width / height, 0.1, 100, physicsClientId=c)
+        img = pb.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER, physicsClientId=c)
+        return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+
+    def close(self) -> None:
+        if self.client >= 0:
+            pb.disconnect(physicsClientId=self.client)
+            self.client = -1
+
+
+_WORLD: World | None = None
+
+
+def process_world() -> World:
+    """This process's world, connected on first use and reused for every later episode."""
+    global _WORLD
+    if _WORLD is None:
+        _WORLD = World()
+    return _WORLD

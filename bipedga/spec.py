@@ -1,0 +1,234 @@
+"""The experiment spec: every setting of a run, declared once, with its default and where it comes from.
+
+Tags in the descriptions follow shared/paper/PARAMETERS.md: [P] readable in the paper,
+[L] from the same lab's code, [D] decoded from garbled glyphs, [U] unknown, chosen here.
+This module is the only one that imports YAML.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from enum import Enum
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from bipedga.errors import BipedgaError
+
+
+class Controller(str, Enum):
+    """The neural architectures bipedga can evolve."""
+
+    decoupled = "decoupled"
+    global_sensing = "global_sensing"
+    monolithic = "monolithic"
+    both_sides = "both_sides"
+    coupled = "coupled"
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+
+class BodySpec(_Section):
+    """Geometry and masses of the biped (Table 1 of the paper)."""
+
+    segment_length: float = Field(1.6, gt=0, description="[L] Length of each upper and lower leg, ul (Table 1's 'h = 8 ul' is 8 socket radii).")
+    socket_radius: float = Field(0.2, gt=0, description="[P] Radius of the spherical hip and knee sockets, ul.")
+    socket_mass: float = Field(1.0, gt=0, description="[P] Mass of each socket, um (the unit of mass).")
+    knee_height: float = Field(1.8, gt=0, description="[L] Height of the knee axis above the ground in the start pose, ul; the hips are one segment higher (3.4 ul) and the foot's axis lies foot_radius above the ground, so the lower leg's end sits inside the foot.")
+    hip_separation: float = Field(1.6, gt=0, description="[L] Distance between the two hip joints, ul (the waist's length).")
+    foot_radius: float = Field(0.4, gt=0, description="[P] Radius of the cylindrical feet, ul.")
+    foot_length: float = Field(0.8, gt=0, description="[P] Length of the feet along the walking direction, ul.")
+    foot_mass: float = Field(1.0, gt=0, description="[P] Mass of each foot, um.")
+    radius_range: tuple[float, float] = Field((0.04, 0.16), description="[P] Radius of legs and waist mapped from a morphology gene in [-1, 1], ul.")
+    mass_range: tuple[float, float] = Field((0.1, 0.4), description="[P] Mass of legs and waist mapped from a morphology gene in [-1, 1], um.")
+    hip_pitch_range: tuple[float, float] = Field((-math.pi / 7, math.pi / 7), description="[D] Hip pitch range of motion, rad; positive is flexion (foot forward). Alternatives in the paper's glyphs: +-pi/9, +-pi/4.")
+    hip_roll_range: tuple[float, float] = Field((-math.pi / 12, math.pi / 12), description="[D] Hip roll range of motion, rad; positive is abduction (foot outward) on both sides. Alternatives: pi/10, pi/14, pi/18.")
+    knee_range: tuple[float, float] = Field((-math.pi / 2, 0.0), description="[D] Knee range of motion from the upper leg's axis, rad; negative is flexion (foot backward).")
+    self_collision: bool = Field(True, description="[U] Whether the two legs collide with each other (links of one leg never collide with their own ancestors).")
+
+    @model_validator(mode="after")
+    def _ranges_ordered(self) -> "BodySpec":
+        for name in ("radius_range", "mass_range", "hip_pitch_range", "hip_roll_range", "knee_range"):
+            lo, hi = getattr(self, name)
+            if not lo < hi:
+                raise ValueError(f"{name} must be (low, high) with low < high, got ({lo}, {hi})")
+        if self.radius_range[0] <= 0 or self.mass_range[0] <= 0:
+            raise ValueError("radius_range and mass_range must be positive")
+        if self.knee_height <= self.foot_radius:
+            raise ValueError(f"knee_height ({self.knee_height}) must exceed foot_radius ({self.foot_radius}): the foot hangs below the knee")
+        return self
+
+
+class ActuatorSpec(_Section):
+    """The torsional actuators of Eq. (1): velocity proportional to the angle error, torque capped."""
+
+    kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s.")
+    max_torque: float = Field(6.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. Chosen so a stretched leg cannot be held horizontal against gravity (that needs about 6.7) and the body cannot stand on one leg by force (see README).")
+
+
+class PhysicsSpec(_Section):
+    """The simulated world."""
+
+    time_step: float = Field(0.008, gt=0, le=0.05, description="[L] Physics time step, s (0.01 is the alternative).")
+    gravity: float = Field(9.8, ge=0, description="[L] Gravitational acceleration, ul/s^2.")
+    friction: float = Field(1.0, ge=0, description="[U] Coulomb friction coefficient of ground and feet ('high', about 1 or more).")
+    restitution: float = Field(0.0, ge=0, le=1, description="[U] Restitution of ground contacts (no bounce).")
+    linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default).")
+    angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default).")
+    solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default).")
+
+
+class EpisodeSpec(_Section):
+    """One evaluation of a genome."""
+
+    steps: int = Field(2000, ge=1, description="[P] Time steps of one evaluation.")
+    initial_command_steps: int = Field(10, ge=0, description="[P] Steps during which the genome's 6 initial commands are held before the networks take over.")
+    max_yaw: float = Field(0.9, gt=0, description="[P] Stop when the waist turns more than this from its initial heading, rad (a twist).")
+    fall_height: float | None = Field(None, description="[P] Stop when the waist's centre of mass falls below this height, ul; default (null) is the initial knee height.")
+    airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop).")
+
+
+class GASpec(_Section):
+    """The genetic algorithm of Section 4."""
+
+    population: int = Field(200, ge=4, description="[P] Genomes per generation.")
+    generations: int = Field(300, ge=1, description="[P] Generations per replicate (generation 0 is the random one).")
+    keep_fraction: float = Field(0.5, gt=0, lt=1, description="[D] Fraction of the fittest kept each generation with their fitness (100 of 200).")
+    crossover_fraction: float = Field(0.25, ge=0, lt=1, description="[D] Fraction of the population made by pairwise one-point crossover (25 pairs, 50 children of 200); the rest of the new genomes are mutated copies.")
+    tournament_size: int = Field(3, ge=1, description="[P] Tournament size for choosing parents among the kept genomes.")
+    mutations_per_genome: float = Field(7.0, gt=0, description="[P] Mean number of genes replaced in a mutated copy; each gene mutates with probability this / genome length.")
+    mutate_crossover_children: bool = Field(False, description="[U] Whether crossover children are also mutated.")
+    decimals: int = Field(2, ge=0, le=15, description="[P] Gene values are rounded to this many decimals.")
+
+    @model_validator(mode="after")
+    def _sizes_fit(self) -> "GASpec":
+        if self.keep_fraction + self.crossover_fraction >= 1:
+            raise ValueError("keep_fraction + crossover_fraction must be below 1 so that some mutated copies are made")
+        return self
+
+    @property
+    def n_keep(self) -> int:
+        return max(1, round(self.population * self.keep_fraction))
+
+    @property
+    def n_crossover(self) -> int:
+        return 2 * round(self.population * self.crossover_fraction / 2)
+
+    @property
+    def n_mutants(self) -> int:
+        return self.population - self.n_keep - self.n_crossover
+
+
+class RecordSpec(_Section):
+    """What the run store keeps beyond every genome and fitness."""
+
+    champion_trajectories: Literal["changed", "all", "none"] = Field("changed", description="[U] Which generations' champions are re-run and their trajectory stored: only when the champion changed, every generation, or none.")
+
+
+class RunSpec(_Section):
+    """Replicates, seeding and where evaluations run."""
+
+    seed: int = Field(0, ge=0, description="[U] Run seed; replicate r's generation g draws from a generator seeded by (seed, r, g).")
+    replicates: int = Field(6, ge=1, description="[P] Independent evolutionary runs (the paper ran 6).")
+    workers: int = Field(2, ge=0, description="[U] Worker processes for evaluations; 0 evaluates in the main process.")
+    executor: Literal["local", "dask"] = Field("local", description="[U] 'local': a pool of worker processes; 'dask': a dask.distributed cluster.")
+    scheduler: str | None = Field(None, description="[U] Address of a Dask scheduler (tcp://HOST:PORT); null starts a local cluster with `workers` workers.")
+    chunk_size: int = Field(10, ge=1, description="[U] Genomes sent to a worker in one hand-off (results never depend on it).")
+    recycle_after: int = Field(5000, ge=0, description="[U] Replace local workers after this many evaluations each, bounding any memory growth; 0 never.")
+
+
+class Spec(_Section):
+    """A whole experiment."""
+
+    name: str = Field("experiment", min_length=1, description="A name for the experiment, shown in reports.")
+    controller: Controller = Field(Controller.decoupled, description="[P] Neural architecture: decoupled (Fig. 2), global_sensing (Fig. 3), monolithic (ref. [9]), both_sides (Discussion), coupled (explicit contralateral connections).")
+    body: BodySpec = Field(default_factory=BodySpec, description="Geometry and masses.")
+    actuator: ActuatorSpec = Field(default_factory=ActuatorSpec, description="Actuators.")
+    physics: PhysicsSpec = Field(default_factory=PhysicsSpec, description="World settings.")
+    episode: EpisodeSpec = Field(default_factory=EpisodeSpec, description="One evaluation.")
+    ga: GASpec = Field(default_factory=GASpec, description="Genetic algorithm.")
+    run: RunSpec = Field(default_factory=RunSpec, description="Replicates, seeds, executor.")
+    record: RecordSpec = Field(default_factory=RecordSpec, description="What is stored.")
+
+    def with_overrides(self, **sections: dict[str, Any]) -> "Spec":
+        """A copy with some fields of some sections replaced, validated again."""
+        data = self.model_dump(mode="json")
+        for section, values in sections.items():
+            if isinstance(data.get(section), dict):
+                data[section].update({k: v for k, v in values.items() if v is not None})
+            elif values is not None:
+                data[section] = values
+        return parse_spec(data, source="overrides")
+
+    def science_hash(self) -> str:
+        """Hash of every setting that changes results (not how or where evaluations run)."""
+        data = self.model_dump(mode="json")
+        data["run"] = {"seed": self.run.seed}
+        data.pop("name")
+        return hashlib.sha256(yaml.safe_dump(data, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _field_path(loc: tuple[Any, ...]) -> str:
+    return ".".join(str(p) for p in loc if not str(p).startswith("function-")) or "(top level)"
+
+
+def parse_spec(data: Any, source: str = "spec") -> Spec:
+    """Validate a mapping into a Spec; errors name the field path and the problem."""
+    if not isinstance(data, dict):
+        raise BipedgaError(f"{source}: a spec must be a YAML mapping of sections, got {type(data).__name__}")
+    try:
+        return Spec.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        more = f" (and {len(exc.errors()) - 1} more)" if len(exc.errors()) > 1 else ""
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown field"
+        got = err.get("input")
+        got_txt = "" if isinstance(got, dict) or err["type"] == "missing" else f", got {got!r}"
+        raise BipedgaError(f"{source}: {_field_path(err['loc'])}: {msg}{got_txt}{more}") from None
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and validate a YAML spec file."""
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise BipedgaError(f"{path}: spec file not found") from None
+    except IsADirectoryError:
+        raise BipedgaError(f"{path}: is a directory, not a spec file") from None
+    except OSError as exc:
+        raise BipedgaError(f"{path}: cannot read spec: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise BipedgaError(f"{path}: not a text file (spec files are UTF-8 YAML)") from None
+    if not text.strip():
+        raise BipedgaError(f"{path}: spec file is empty")
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise BipedgaError(f"{path}: not valid YAML{where}") from None
+    return parse_spec(data, source=str(path))
+
+
+def spec_from_text(text: str, source: str = "spec") -> Spec:
+    """Parse a spec stored as YAML text (in an HDF5 attribute)."""
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError:
+        raise BipedgaError(f"{source}: stored spec is not valid YAML") from None
+    return parse_spec(data, source=source)
+
+
+def dump_spec(spec: Spec) -> str:
+    """The resolved spec as YAML text, every default written out."""
+    return yaml.safe_dump(spec.model_dump(mode="json"), sort_keys=False)

@@ -1,0 +1,12 @@
+# The paper's experiment at its own scale: population 200, 300 generations, 6 replicates, 2000 steps.
+# About an hour per replicate on this 2-core machine.
+name: global_sensing
+controller: global_sensing
+ga:
+  population: 200
+  generations: 300
+episode:
+  steps: 2000
+run:
+  seed: 2003
+  replicates: 6
