@@ -131,24 +131,43 @@ def split_genome(genome: np.ndarray, controller: Controller | str) -> GenomePart
     return GenomeParts(g[:w], g[w : w + N_MORPHOLOGY], g[w + N_MORPHOLOGY :])
 
 
+class InputBuffer:
+    """Fills the (n_nets, n_inputs) input matrix from the scaled sensors, reusing one array.
+
+    Per leg the inputs are [hip roll, hip pitch, knee, touch] of the network's own leg, then,
+    by architecture: global_sensing adds [WO, WP, FP (own foot)]; both_sides adds the other
+    leg's four; monolithic has one network fed [6 joint angles in JOINT_NAMES order, left touch, right touch].
+    """
+
+    def __init__(self, a: Architecture) -> None:
+        self.controller = a.controller
+        self.x = np.zeros((a.n_nets, a.n_inputs))
+
+    def fill(self, angles: np.ndarray, touch: np.ndarray, wo: float = 0.0, wp: float = 0.0,
+             fp: np.ndarray | None = None) -> np.ndarray:
+        """angles: 6 scaled joint angles in JOINT_NAMES order; touch: (left, right) in {-1, +1};
+        wo, wp: waist yaw deviation and forward position; fp: (left, right) forward foot positions."""
+        x, c = self.x, self.controller
+        if c is Controller.monolithic:
+            x[0, :6] = angles
+            x[0, 6:] = touch
+            return x
+        x[:, :3] = angles.reshape(2, 3)
+        x[:, 3] = touch
+        if c is Controller.global_sensing:
+            x[:, 4] = wo
+            x[:, 5] = wp
+            x[:, 6] = (0.0, 0.0) if fp is None else fp
+        elif c is Controller.both_sides:
+            x[0, 4:] = x[1, :4]
+            x[1, 4:] = x[0, :4]
+        return x
+
+
 def network_inputs(a: Architecture, angles: np.ndarray, touch: np.ndarray,
                    wo: float = 0.0, wp: float = 0.0, fp: np.ndarray | None = None) -> np.ndarray:
-    """The (n_nets, n_inputs) input matrix from scaled sensors.
-
-    angles: 6 joint angles scaled to [-1, 1] in JOINT_NAMES order; touch: (left, right) in {-1, +1};
-    wo, wp: waist yaw deviation and forward position; fp: (left, right) forward foot positions.
-    """
-    left = np.array([angles[0], angles[1], angles[2], touch[0]])
-    right = np.array([angles[3], angles[4], angles[5], touch[1]])
-    c = a.controller
-    if c is Controller.monolithic:
-        return np.concatenate([angles, touch])[None, :]
-    if c is Controller.global_sensing:
-        fp = np.zeros(2) if fp is None else fp
-        return np.array([np.r_[left, wo, wp, fp[0]], np.r_[right, wo, wp, fp[1]]])
-    if c is Controller.both_sides:
-        return np.array([np.r_[left, right], np.r_[right, left]])
-    return np.array([left, right])
+    """The (n_nets, n_inputs) input matrix from scaled sensors (a fresh array; see InputBuffer)."""
+    return InputBuffer(a).fill(np.asarray(angles, dtype=float), np.asarray(touch, dtype=float), wo, wp, fp).copy()
 
 
 class Network:
@@ -167,28 +186,40 @@ class Network:
             return block
 
         w_in = take(h, n + 1)
-        # Transposed once here so that each step is a row-vector product.
-        self.w_in_t = np.ascontiguousarray(w_in[:, :n].T)
-        self.b_in = w_in[:, n].copy()
-        self.w_rec_t = np.ascontiguousarray(take(h, h).T)
-        self.w_cross_t = np.ascontiguousarray(take(h, h).T) if a.cross else None
+        w_rec = take(h, h)
+        w_cross = take(h, h) if a.cross else None
         w_out = take(a.n_outputs, h + 1)
-        self.w_out_t = np.ascontiguousarray(w_out[:, :h].T)
-        self.b_out = w_out[:, h].copy()
+        # Packed once so that each step is two small matrix products for both legs at once:
+        # hidden = f([inputs, 1, own previous hidden, (other leg's previous hidden)] @ w_hidden),
+        # outputs = f([hidden, 1] @ w_output).
+        blocks = [w_in, w_rec] + ([w_cross] if w_cross is not None else [])
+        self.w_hidden = np.ascontiguousarray(np.concatenate(blocks, axis=1).T)
+        self.w_output = np.ascontiguousarray(w_out.T)
         self.arch = a
-        self.hidden = np.zeros((a.n_nets, h))
+        self._z = np.zeros((a.n_nets, n + 1 + h * (2 if a.cross else 1)))
+        self._z[:, n] = 1.0
+        self._zh = np.zeros((a.n_nets, h + 1))
+        self._zh[:, h] = 1.0  # the hidden layer's bias neuron
+        self._n = n
+
+    @property
+    def hidden(self) -> np.ndarray:
+        """(n_nets, n_hidden) hidden outputs of the last step."""
+        return self._zh[:, :-1]
 
     def reset(self) -> None:
-        self.hidden[:] = 0.0
+        self._zh[:, :-1] = 0.0
 
     def step(self, x: np.ndarray) -> np.ndarray:
         """One synchronous update from the (n_nets, n_inputs) inputs; returns 6 outputs in JOINT_NAMES order."""
-        act = x @ self.w_in_t + self.b_in + self.hidden @ self.w_rec_t
-        if self.w_cross_t is not None:
-            act += self.hidden[::-1] @ self.w_cross_t
-        self.hidden = np.tanh(0.5 * act)
-        out = np.tanh(0.5 * (self.hidden @ self.w_out_t + self.b_out))
-        return out.reshape(-1)
+        n, h = self._n, self.arch.n_hidden
+        z = self._z
+        z[:, :n] = x
+        z[:, n + 1 : n + 1 + h] = self._zh[:, :-1]
+        if self.arch.cross:
+            z[:, n + 1 + h :] = self._zh[::-1, :-1]
+        self._zh[:, :-1] = np.tanh(0.5 * (z @ self.w_hidden))
+        return np.tanh(0.5 * (self._zh @ self.w_output)).reshape(-1)
 
 
 def to_range(values: np.ndarray, ranges: np.ndarray) -> np.ndarray:

@@ -51,8 +51,14 @@ class EpisodeResult:
 
 
 def yaw_of(q: tuple[float, float, float, float]) -> float:
+    """Heading of the waist in the transverse (ground) plane, rad.
+
+    Taken from the hip-to-hip axis (the waist's y axis) projected on the ground, not from
+    Euler angles: pitching or rolling the waist, even far, leaves it unchanged, as the
+    paper's waist-orientation sensor (WO) needs.
+    """
     x, y, z, w = q
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return math.atan2(2.0 * (w * z - x * y), 1.0 - 2.0 * (x * x + z * z))
 
 
 def fall_height(spec: Spec) -> float:
@@ -88,27 +94,41 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
     hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
 
+    # The sensor and motor maps are linear; precomputed so a step costs few small-array operations.
+    lo, hi = ranges[:, 0], ranges[:, 1]
+    sense_gain, sense_offset = 2.0 / (hi - lo), -1.0 - 2.0 * lo / (hi - lo)
+    motor_gain = 0.5 * (hi - lo)
+    motor_offset = lo + motor_gain
+    inputs = ctl.InputBuffer(arch)
+    touch = np.zeros(2)
+    noisy = noise_rng is not None
+    global_sensing = arch.uses_global_sensors
+    n_initial = ep.initial_command_steps
+    airborne_from = ep.airborne_check_from
+
     reason = COMPLETED
     t = 0
     dt = spec.physics.time_step
     feet = feet0
     motor = parts.initial
     for t in range(n_steps):
-        if t < ep.initial_command_steps:
+        angles = state.angles
+        if t < n_initial:
             targets = initial_targets
         else:
-            scaled = np.clip(ctl.from_range(state.angles, ranges), -1.0, 1.0)
-            if noise_rng is not None:
+            scaled = angles * sense_gain + sense_offset
+            if noisy:
                 scaled = np.clip(scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6), -1.0, 1.0)
-            touch = np.where(state.contact, 1.0, -1.0)
-            if arch.uses_global_sensors:
+            touch[0] = 1.0 if state.contact[0] else -1.0
+            touch[1] = 1.0 if state.contact[1] else -1.0
+            if global_sensing:
                 wo = min(abs(yaw_of(state.orientation) - yaw0), max_yaw)
-                x = ctl.network_inputs(arch, scaled, touch, wo, state.position[0] - x0, feet[:, 0] - feet0[:, 0])
+                x = inputs.fill(scaled, touch, wo, state.position[0] - x0, feet[:, 0] - feet0[:, 0])
             else:
-                x = ctl.network_inputs(arch, scaled, touch)
+                x = inputs.fill(scaled, touch)
             motor = net.step(x)
-            targets = ctl.to_range(motor, ranges)
-        world.drive((kp * (targets - state.angles)).tolist(), tau)
+            targets = motor * motor_gain + motor_offset
+        world.drive((kp * (targets - angles)).tolist(), tau)
         if t in pushes:
             world.apply_push(pushes[t])
         world.step()
@@ -131,8 +151,8 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             traj["foot_position"][t] = feet
             hidden_log[t] = net.hidden.reshape(-1)
 
-        z = state.position[2]
-        if not (math.isfinite(z) and math.isfinite(state.position[0]) and np.isfinite(state.angles).all()) or abs(z) > 1e3:
+        px, _, z = state.position
+        if not (math.isfinite(z) and math.isfinite(px)) or abs(z) > 1e3 or abs(px) > 1e4:
             reason = UNSTABLE
             break
         if z < min_z:
@@ -141,7 +161,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
         if abs(yaw_of(state.orientation) - yaw0) > max_yaw:
             reason = TWIST
             break
-        if t + 1 > ep.airborne_check_from and not (state.contact[0] or state.contact[1]):
+        if t >= airborne_from and not (state.contact[0] or state.contact[1]):
             reason = AIRBORNE
             break
 

@@ -20,12 +20,12 @@ from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height
 from bipedga.spec import Spec
 
 
-@dataclass
+@dataclass(slots=True)
 class BodyState:
     """What the sensors and stop checks read after a step."""
 
     angles: np.ndarray  # (6,)
-    velocities: np.ndarray  # (6,)
+    velocities: list[float]  # (6,)
     position: tuple[float, float, float]  # waist centre of mass
     orientation: tuple[float, float, float, float]  # waist quaternion (x, y, z, w)
     contact: tuple[bool, bool]  # left, right foot on the ground
@@ -117,7 +117,7 @@ class World:
                 left = True
             elif cp[3] == fr:
                 right = True
-        return BodyState(np.array([s[0] for s in js]), np.array([s[1] for s in js]), pos, orn, (left, right))
+        return BodyState(np.array([s[0] for s in js]), [s[1] for s in js], pos, orn, (left, right))
 
     def foot_positions(self) -> np.ndarray:
         """(2, 3) world positions of the feet's centres."""
@@ -137,6 +137,29 @@ class World:
         proj = pb.computeProjectionMatrixFOV(50, width / height, 0.1, 100, physicsClientId=c)
         img = pb.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER, physicsClientId=c)
         return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+
+    def add_video_scenery(self, x_range: tuple[float, float] = (-20.0, 60.0),
+                          y_range: tuple[float, float] = (-40.0, 40.0), tile: float = 1.0) -> None:
+        """Visual-only decoration for videos: a checkered ground, so a following camera shows motion, and the
+        left leg blue, the right orange. Tiles have no collision shape, so the dynamics do not change."""
+        c = self.client
+        nx, ny = round((x_range[1] - x_range[0]) / tile), round((y_range[1] - y_range[0]) / tile)
+        centres = [[x_range[0] + (i + 0.5) * tile, y_range[0] + (j + 0.5) * tile, 0.001]
+                   for i in range(nx) for j in range(ny) if (i + j) % 2 == 0]
+        # One batch of bodies sharing one shape: TinyRenderer draws small tiles fast, huge boxes slowly.
+        shape = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[tile / 2, tile / 2, 0.001], rgbaColor=[0.45, 0.5, 0.45, 1],
+                                     physicsClientId=c)
+        pb.createMultiBody(0, -1, shape, batchPositions=centres, physicsClientId=c)
+        colours = {"left": [0.2, 0.4, 0.85, 1], "right": [0.9, 0.5, 0.15, 1]}
+        for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
+            side = pb.getJointInfo(self.robot, j, physicsClientId=c)[12].decode().split("_")[0]
+            if side in colours:
+                pb.changeVisualShape(self.robot, j, rgbaColor=colours[side], physicsClientId=c)
+
+    def aim_gui_camera(self, target: tuple[float, float, float], distance: float = 9.0,
+                       yaw: float = 60.0, pitch: float = -20.0) -> None:
+        """Point the GUI window's camera at `target` (`render` has its own camera)."""
+        pb.resetDebugVisualizerCamera(distance, yaw, pitch, target, physicsClientId=self.client)
 
     def close(self) -> None:
         if self.client >= 0:
