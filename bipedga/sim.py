@@ -75,7 +75,12 @@ class World:
         self.ground = pb.createMultiBody(0, plane, visual, physicsClientId=c)
         pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution, physicsClientId=c)
 
-        flags = pb.URDF_USE_INERTIA_FROM_FILE
+        # Implicit cylinders: true round feet (by default PyBullet turns a URDF cylinder into a
+        # polygonal hull, which rolls in bumps and costs more per contact). Visual shapes are
+        # only loaded when rendering; they have no effect on the physics.
+        flags = pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER
+        if not visual_ground:
+            flags |= pb.URDF_IGNORE_VISUAL_SHAPES
         if spec.body.self_collision:
             flags |= pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
         self.robot = pb.loadURDF(self._urdf_file(urdf_text), [0, 0, start_height(spec.body)], [0, 0, 0, 1],
