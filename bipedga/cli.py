@@ -150,6 +150,43 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
                   f"best champion: {run_dir / 'best.h5'}", highlight=False)
 
 
+@app.command()
+def replay(
+    champion: Path = typer.Argument(..., metavar="CHAMPION.h5", help="A champion file (best.h5, or a replay's --out file)."),
+    steps: Optional[int] = typer.Option(None, "--steps", "-n", help="Steps to re-run (default: as evaluated; the paper used 5000)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Write the re-run's trajectory here (champion-file layout)."),
+    video: Optional[Path] = typer.Option(None, "--video", help="Render a headless video, FILE.mp4 or FILE.gif."),
+    fps: float = typer.Option(30.0, "--fps", help="Video frame rate (frames are taken every round(speed/(fps*dt)) steps)."),
+    speed: float = typer.Option(1.0, "--speed", help="Video playback speed; 1 is real time."),
+    size: str = typer.Option("640x480", "--size", help="Video WIDTHxHEIGHT in pixels (even numbers)."),
+    gui: bool = typer.Option(False, "--gui", help="Watch in PyBullet's GUI window, at real time (needs a display)."),
+) -> None:
+    """Re-simulate a champion: check it reproduces its stored fitness bit for bit, then re-run, analyse, film."""
+    from bipedga import replay as rp
+
+    options = rp.VideoOptions(video, fps, speed, *_size(size)) if video is not None else None
+    rep = rp.replay(champion, steps=steps, video=options, gui=gui)
+    if out is not None:
+        rp.write_trajectory(rep, out)
+    table = Table(title=f"{champion}: replicate {rep.champion.replicate}, generation {rep.champion.generation}, "
+                        f"{rep.champion.controller}", show_header=False)
+    table.add_column(style="bold")
+    table.add_column()
+    for label, value in rp.summary(rep):
+        table.add_row(label, value)
+    console.print(table)
+    if out is not None:
+        console.print(f"trajectory written to {out}", highlight=False)
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise BipedgaError(f"--size must be WIDTHxHEIGHT, e.g. 640x480, got {text!r}") from None
+    return w, h
+
+
 def run() -> None:
     """Console-script entry point: BipedgaError becomes one line on stderr and exit code 1."""
     try:
