@@ -232,3 +232,28 @@ def spec_from_text(text: str, source: str = "spec") -> Spec:
 def dump_spec(spec: Spec) -> str:
     """The resolved spec as YAML text, every default written out."""
     return yaml.safe_dump(spec.model_dump(mode="json"), sort_keys=False)
+
+
+def reference_table() -> str:
+    """Markdown table of every spec field with its default and description (the README's spec reference)."""
+    import json
+
+    def show(v: Any) -> str:
+        if isinstance(v, Enum):
+            v = v.value
+        if isinstance(v, tuple):
+            v = [round(x, 6) if isinstance(x, float) else x for x in v]
+        if isinstance(v, float):
+            v = round(v, 6)
+        return f"`{json.dumps(v)}`"
+
+    spec = Spec()
+    rows = ["| field | default | description |", "|---|---|---|"]
+    for section, info in Spec.model_fields.items():
+        value = getattr(spec, section)
+        if isinstance(value, BaseModel):
+            for key, sub in type(value).model_fields.items():
+                rows.append(f"| `{section}.{key}` | {show(getattr(value, key))} | {sub.description} |")
+        else:
+            rows.append(f"| `{section}` | {show(value)} | {info.description} |")
+    return "\n".join(rows)

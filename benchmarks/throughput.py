@@ -1,0 +1,174 @@
+"""Throughput benchmark: everything bipedga adds, measured side by side against PyBullet's bare physics.
+
+    python benchmarks/throughput.py [--json] [--quick]
+
+All figures come from one run on this machine, so the ratios compare like with like even
+on a busy machine; the absolute rates do not travel between machines.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from bipedga import episode
+from bipedga.body import build_urdf, morphology_from_genes
+from bipedga.controller import split_genome
+from bipedga.evolve import evolve, prepare_run_dir
+from bipedga.executor import DaskExecutor, LocalExecutor
+from bipedga.handmade import standing
+from bipedga.sim import World
+from bipedga.spec import Spec, parse_spec
+
+HERE = Path(__file__).resolve().parent
+WALKERS = HERE / "walkers.json"  # genomes that complete 2000 steps (written from results/)
+
+
+def bench_genomes(spec: Spec) -> list[np.ndarray]:
+    """Genomes that run the whole episode, so early stops do not flatter the figures."""
+    genomes = []
+    if WALKERS.is_file():
+        genomes = [np.array(g) for g in json.loads(WALKERS.read_text()).get(spec.controller.value, [])]
+    return genomes or [standing(spec.controller)]
+
+
+def physics_steps_per_s(spec: Spec, genome: np.ndarray, steps: int) -> float:
+    """Bare stepSimulation of the same body, motors commanded once (the limit)."""
+    world = World()
+    parts = split_genome(genome, spec.controller)
+    world.build(spec, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), spec.actuator.max_torque))
+    world.drive([0.3, -0.2, 0.1, -0.3, 0.2, -0.1], spec.actuator.max_torque)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        world.step()
+    dt = time.perf_counter() - t0
+    world.close()
+    return steps / dt
+
+
+def episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> tuple[float, float]:
+    """Full evaluations in this process; also the setup (world building) time per evaluation."""
+    world = World()
+    total_steps, t_total = 0, 0.0
+    for _ in range(repeats):
+        for g in genomes:
+            t0 = time.perf_counter()
+            r = episode.evaluate(spec, g, world=world)
+            t_total += time.perf_counter() - t0
+            total_steps += r.steps
+    t0 = time.perf_counter()
+    n_setup = 50
+    for i in range(n_setup):
+        parts = split_genome(genomes[i % len(genomes)], spec.controller)
+        urdf = build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), spec.actuator.max_torque)
+        world.build(spec, urdf)
+    setup = (time.perf_counter() - t0) / n_setup
+    world.close()
+    return total_steps / t_total, setup
+
+
+def evolve_evals_per_s(spec: Spec, executor) -> float:
+    """A whole small evolution (GA, hand-offs, HDF5 writing) through one executor."""
+    with tempfile.TemporaryDirectory() as tmp:
+        run_dir = Path(tmp) / "run"
+        prepare_run_dir(run_dir, spec)
+        counted = []
+        t0 = time.perf_counter()
+        evolve(spec, run_dir, executor, progress=lambda s: counted.append(s.evaluations))
+        return sum(counted) / (time.perf_counter() - t0)
+
+
+def _rss_worker(spec: Spec, genome: np.ndarray, marks: list[int]) -> list[float]:
+    """Peak RSS (MB) of a fresh worker process after each mark of evaluations."""
+    out, done = [], 0
+    for mark in marks:
+        while done < mark:
+            episode.evaluate(spec, genome)
+            done += 1
+        out.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions (a smoke test of the benchmark)")
+    ap.add_argument("--no-dask", action="store_true", help="skip the Dask measurement")
+    args = ap.parse_args()
+    q = args.quick
+
+    spec = Spec()  # the paper's settings: decoupled controller, 2000 steps
+    genomes = bench_genomes(spec)
+    physics = physics_steps_per_s(spec, genomes[0], 2000 if q else 20000)
+    ep_rate, setup = episode_steps_per_s(spec, genomes, 1 if q else 3)
+    step_time_2000 = 2000 / ep_rate
+
+    # A fixed evolution: random genomes fall early, so this measures the whole pipeline as a run sees it.
+    evo = parse_spec({"name": "bench", "ga": {"population": 20 if q else 40, "generations": 2 if q else 4},
+                      "run": {"seed": 7, "replicates": 1, "chunk_size": 5}, "record": {"champion_trajectories": "changed"}})
+    rates = {}
+    for n in (1, 2):
+        ex = LocalExecutor(n)
+        ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * n)  # start the workers outside the timing
+        rates[n] = evolve_evals_per_s(evo.with_overrides(run={"workers": n}), ex)
+        ex.close()
+    dask_rate = None
+    if not args.no_dask:
+        try:
+            ex = DaskExecutor(None, 2)
+            ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * 2)
+            dask_rate = evolve_evals_per_s(evo.with_overrides(run={"workers": 2, "executor": "dask"}), ex)
+            ex.close()
+        except Exception as exc:  # the extra may be missing; say so rather than fail
+            print(f"dask: not measured ({exc})", file=sys.stderr)
+
+    marks = [200, 2000] if not q else [20, 200]
+    mem_spec = spec.with_overrides(episode={"steps": 200})
+    ex = LocalExecutor(1)
+    rss = ex.map(_rss_worker, [(mem_spec, genomes[0], marks)])[0]
+    ex.close()
+
+    result = {
+        "physics_steps_per_s": physics,
+        "episode_steps_per_s": ep_rate,
+        "evolve_evals_per_s_1_worker": rates[1],
+        "evolve_evals_per_s_2_workers": rates[2],
+        "evolve_evals_per_s_dask": dask_rate,
+        "setup_s_per_eval": setup,
+        "rss_mb_after_200": rss[0],
+        "rss_mb_after_2000": rss[1],
+        "episode_vs_physics": ep_rate / physics,
+        "speedup_2_workers": rates[2] / rates[1],
+        "dask_vs_local": (dask_rate / rates[2]) if dask_rate else None,
+        "setup_fraction": setup / step_time_2000,
+        "rss_growth_mb": rss[1] - rss[0],
+        "genomes": len(genomes),
+        "cpus": os.cpu_count(),
+        "quick": q,
+    }
+    if args.json:
+        print(json.dumps(result))
+        return
+    rows = [("physics steps/s (bare stepSimulation)", physics, ""),
+            ("episode steps/s (full evaluation)", ep_rate, f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
+            ("evolve evals/s, 1 worker", rates[1], ""),
+            ("evolve evals/s, 2 workers", rates[2], f"speed-up {result['speedup_2_workers']:.2f}x (target >= 1.85)"),
+            ("evolve evals/s, Dask local cluster (2)", dask_rate or float("nan"),
+             f"Dask/local {result['dask_vs_local']:.3f} (target >= 0.85)" if dask_rate else "not measured"),
+            ("setup ms per evaluation", setup * 1e3, f"setup fraction {result['setup_fraction']:.3%} of a 2000-step evaluation (target <= 2%)"),
+            (f"worker peak RSS MB after {marks[0]} evals", rss[0], ""),
+            (f"worker peak RSS MB after {marks[1]} evals", rss[1], f"growth {result['rss_growth_mb']:.1f} MB (target < 50)")]
+    for name, value, note in rows:
+        print(f"{name:42s} {value:12.1f}   {note}")
+
+
+if __name__ == "__main__":
+    main()
