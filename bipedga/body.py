@@ -106,8 +106,13 @@ def _set_shape(link: ET.Element, xyz: tuple[float, float, float], **geometry: fl
             shape.set(key, _fmt(v))
 
 
+@lru_cache(maxsize=1024)
 def build_urdf(body: BodySpec, morph: Morphology, max_torque: float) -> str:
-    """URDF text of one individual: the base file with every number set from the spec and morphology."""
+    """URDF text of one individual: the base file with every number set from the spec and morphology.
+
+    Cached: a population shares few morphologies (3 genes of 201 values), and the XML work
+    would otherwise be a noticeable part of setting up each evaluation.
+    """
     root = ET.fromstring(_base_tree_text())
     links = {link.get("name"): link for link in root.iter("link")}
     joints = {joint.get("name"): joint for joint in root.iter("joint")}
