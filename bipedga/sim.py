@@ -7,14 +7,40 @@ every cache and breaks bit-for-bit determinism.
 
 from __future__ import annotations
 
+import ctypes
 import math
 import os
+import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pybullet as pb
+
+
+def _import_pybullet_quietly():
+    """Import pybullet without its C-level 'pybullet build time' banner on stderr (one per worker)."""
+    try:
+        fd = sys.stderr.fileno()
+    except (AttributeError, OSError, ValueError):
+        import pybullet
+
+        return pybullet
+    sys.stderr.flush()
+    saved, devnull = os.dup(fd), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, fd)
+        import pybullet
+
+        ctypes.CDLL(None).fflush(None)  # in case C's stdio buffered the banner
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
+        os.close(devnull)
+    return pybullet
+
+
+pb = _import_pybullet_quietly()
 
 from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height
 from bipedga.spec import Spec
