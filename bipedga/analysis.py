@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from itertools import pairwise
 
 import numpy as np
 
@@ -182,7 +183,7 @@ def footsteps(traj: dict[str, np.ndarray], min_steps: int = DEBOUNCE_STEPS) -> l
 
 def _alternating_pairs(steps: list[Footstep]) -> list[tuple[Footstep, Footstep]]:
     real = [f for f in steps if not f.initial]
-    return [(a, b) for a, b in zip(real, real[1:]) if a.foot != b.foot]
+    return [(a, b) for a, b in pairwise(real) if a.foot != b.foot]
 
 
 # -- phase -------------------------------------------------------------------------------
@@ -258,12 +259,12 @@ def limit_cycle(theta: np.ndarray, theta_dot: np.ndarray, dt: float) -> LimitCyc
     section = float(np.std(at_cross) / sd_dot) if sd_dot > 0 else math.nan
     sd_theta = float(np.std(theta))
     orbits = []
-    for a, b in zip(cross, cross[1:]):
+    for a, b in pairwise(cross):
         u = np.linspace(a, b, ORBIT_SAMPLES, endpoint=False)
         orbits.append(np.column_stack([np.interp(u, idx, theta) / sd_theta,
                                        np.interp(u, idx, theta_dot) / (sd_dot if sd_dot > 0 else 1.0)]))
     if len(orbits) >= 2:
-        spread = float(np.mean([np.sqrt(np.mean(np.sum((p - q) ** 2, axis=1))) for p, q in zip(orbits, orbits[1:])]))
+        spread = float(np.mean([np.sqrt(np.mean(np.sum((p - q) ** 2, axis=1))) for p, q in pairwise(orbits)]))
     else:
         spread = math.nan
     return LimitCycle(len(orbits), float(periods.mean()), float(periods.std() / periods.mean()), section, spread)

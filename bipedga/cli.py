@@ -179,6 +179,42 @@ def replay(
         console.print(f"trajectory written to {out}", highlight=False)
 
 
+def _loading(rep_dir: Path) -> None:
+    console.print(f"[dim]loading {rep_dir}[/]", highlight=False)
+
+
+@app.command()
+def plot(
+    run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="Run directory written by `bipedga evolve`."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Figure directory (default: RUN_DIR/figures)."),
+    fmt: str = typer.Option("png", "--format", "-f", help="png, svg or pdf."),
+    steps: Optional[int] = typer.Option(None, "--steps", "-n",
+                                        help="Re-run the champions for N steps first (default: their stored trajectories)."),
+) -> None:
+    """Draw the paper's figures (Figs 4-17) for every replicate in RUN_DIR."""
+    from bipedga.plots import plot_run
+
+    for path in plot_run(run_dir, out, fmt, steps=steps, progress=_loading):
+        console.print(f"wrote {path}", highlight=False)
+
+
+@app.command()
+def report(
+    run_dirs: list[Path] = typer.Argument(..., metavar="RUN_DIR...", help="One or more run directories."),
+    steps: int = typer.Option(5000, "--steps", "-n", help="Steps to re-run each champion (the paper used 5000)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                       help="Where report.md and the CSVs go (default: RUN_DIR, or the common parent of several)."),
+    paper: bool = typer.Option(False, "--paper", help="Show the paper's numbers beside each run, matched by controller."),
+) -> None:
+    """The paper's results table: stable walkers, fitness, 5000-step re-runs, heading and phase, per run directory."""
+    from bipedga import report as rp
+
+    reports = rp.build_report(run_dirs, steps=steps, progress=_loading)
+    console.print(rp.rich_table(reports, paper=paper))
+    for path in rp.write_report(reports, out if out is not None else rp.default_out(run_dirs), paper=paper):
+        console.print(f"wrote {path}", highlight=False)
+
+
 def _size(text: str) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))

@@ -88,10 +88,10 @@ class _Filmer:
         fps = video.speed / (self.every * self.dt)  # exactly `speed` times real time
         if video.path.suffix.lower() == ".gif":
             # A palette per frame, computed as frames stream in (a whole-clip palette would buffer every frame).
-            kw = dict(codec="gif", pix_fmt_out="pal8",
-                      output_params=["-filter_complex", "split[a][b];[a]palettegen=stats_mode=single[p];[b][p]paletteuse=new=1"])
+            kw = {"codec": "gif", "pix_fmt_out": "pal8",
+                  "output_params": ["-filter_complex", "split[a][b];[a]palettegen=stats_mode=single[p];[b][p]paletteuse=new=1"]}
         else:
-            kw = dict(codec="libx264", pix_fmt_out="yuv420p", quality=None, output_params=["-crf", "23"])
+            kw = {"codec": "libx264", "pix_fmt_out": "yuv420p", "quality": None, "output_params": ["-crf", "23"]}
         try:
             self.writer = imageio_ffmpeg.write_frames(str(video.path), (video.width, video.height), fps=fps,
                                                       macro_block_size=1, ffmpeg_log_level="error", **kw)
@@ -234,9 +234,9 @@ def summary(rep: Replay) -> list[tuple[str, str]]:
         ("check", f"reproduces the stored fitness {rep.champion.fitness:.6f} ul exactly over {rep.checked_steps} steps"),
         ("distance", f"{r.fitness:.3f} ul forward in {r.steps} of {rep.spec.episode.steps} steps ({g.duration:.1f} s)"),
         ("stopped", "completed (no early stop)" if r.stop_name == "completed" else f"early: {r.stop_name} at step {r.steps}"),
-        ("footsteps", f"{left} left, {right} right touch-downs; step period {fmt(g.step_period, '.3f', 's')}, "
-                      f"step length {fmt(g.step_length, '.3f', 'ul')}, "
-                      f"duty factor L/R {fmt(g.duty_factor[0], '.2f')}/{fmt(g.duty_factor[1], '.2f')}"),
+        ("footsteps", (f"{left} left, {right} right touch-downs; step period {fmt(g.step_period, '.3f', 's')}, "
+                       f"step length {fmt(g.step_length, '.3f', 'ul')}, "
+                       f"duty factor L/R {fmt(g.duty_factor[0], '.2f')}/{fmt(g.duty_factor[1], '.2f')}")),
         ("heading", f"final yaw {g.final_yaw:+.3f} rad, max |yaw| {g.max_abs_yaw:.3f} rad, lateral drift {g.lateral_drift:+.3f} ul"),
         ("hip phase", f"{fmt(g.phase_difference, '.3f', 'rad')} left/right (pi = anti-phase)"
                       + (f" at {g.frequency:.2f} Hz" if math.isfinite(g.phase_difference) else "")
@@ -246,3 +246,64 @@ def summary(rep: Replay) -> list[tuple[str, str]]:
     if rep.video is not None:
         rows.append(("video", f"{rep.video} ({rep.frames} frames)"))
     return rows
+
+
+@dataclass
+class ReplicateRun:
+    """One replicate of a run directory: its evolution, its champion (best.h5) and the trajectory analysed."""
+
+    replicate: int
+    directory: Path
+    spec: Spec  # the spec the trajectory ran under
+    evolution: store.Evolution
+    champion: store.Champion
+    trajectory: dict[str, np.ndarray]
+    distance: float  # fitness of that trajectory, ul
+    steps: int
+    stop_reason: str
+    analysis: GaitAnalysis
+    rerun: bool  # True: re-simulated for the requested steps; False: the trajectory stored in best.h5
+
+
+def find_replicates(run_dir: Path) -> list[Path]:
+    """The replicate-NN directories of a run that hold an evolution.h5, in order; BipedgaError if there are none."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise BipedgaError(f"{run_dir}: no such run directory")
+    found = sorted(p for p in run_dir.glob("replicate-[0-9]*") if (p / "evolution.h5").is_file())
+    if not found:
+        raise BipedgaError(f"{run_dir}: no runs found (expected {run_dir}/replicate-NN/evolution.h5, as `bipedga evolve` writes)")
+    return found
+
+
+def load_run(run_dir: Path, steps: int | None = None, progress=None) -> list[ReplicateRun]:
+    """Every replicate of a run directory; with `steps`, each champion is replayed (and checked) for that many steps.
+
+    `progress(replicate_dir)` is called before each replicate is loaded or replayed.
+    """
+    out = []
+    for rep_dir in find_replicates(run_dir):
+        if progress is not None:
+            progress(rep_dir)
+        evolution = store.read_evolution(rep_dir / "evolution.h5")
+        best = rep_dir / "best.h5"
+        if not best.is_file():
+            raise BipedgaError(f"{best}: missing (the replicate has no champion file yet)")
+        if steps is not None:
+            rep = replay(best, steps=steps)
+            champ, spec, result = rep.champion, rep.spec, rep.result
+            traj, distance, n, stop, analysis = result.trajectory, result.fitness, result.steps, result.stop_name, rep.analysis
+        else:
+            champ, spec = load_champion(best)
+            if not champ.trajectory:
+                raise BipedgaError(f"{best}: stores no trajectory; re-run the champions with --steps N")
+            traj, distance, n, stop = champ.trajectory, champ.fitness, champ.steps, STOP_REASONS[champ.stop_reason]
+            analysis = analyse(traj, stop)
+        out.append(ReplicateRun(int(evolution.attrs.get("replicate", len(out))), rep_dir, spec, evolution, champ,
+                                traj, distance, n, stop, analysis, steps is not None))
+    return out
+
+
+def best_replicate(runs: list[ReplicateRun]) -> ReplicateRun:
+    """The replicate whose champion had the highest evaluated fitness (first on ties), as `evolve` picks it."""
+    return max(runs, key=lambda r: r.champion.fitness)
