@@ -1,0 +1,286 @@
+"""End to end through the installed `bipedga` command: run layout, worker-count independence, champions that
+re-simulate to their stored fitness, elitism, refusals that leave data alone."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import typer.main
+
+import bipedga
+from bipedga import episode, store
+from bipedga.cli import app
+from bipedga.evolve import evaluate_population
+from bipedga.executor import InlineExecutor, LocalExecutor
+from bipedga.spec import load_spec, spec_from_text
+
+TIMEOUT = 300
+
+
+def run_cli(exe: Path, *args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    env = dict(os.environ, COLUMNS="100", NO_COLOR="1")
+    return subprocess.run([str(exe), *args], check=False, capture_output=True, text=True, timeout=TIMEOUT, cwd=cwd, env=env)
+
+
+def error_lines(res: subprocess.CompletedProcess) -> list[str]:
+    """Non-blank stderr lines, less the banner pybullet's C module prints when it is imported (not bipedga's)."""
+    return [line for line in res.stderr.splitlines() if line.strip() and not line.startswith("pybullet build time:")]
+
+
+def snapshot(root: Path) -> dict[str, tuple[str, int]]:
+    """Content hash and modification time of every file under root."""
+    return {str(p.relative_to(root)): (hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mtime_ns)
+            for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory, bipedga_exe, repo):
+    """experiments/smoke.yaml evolved twice, with one worker process and with two."""
+    out = {}
+    for workers in (1, 2):
+        run_dir = tmp_path_factory.mktemp("runs") / f"smoke-w{workers}"
+        res = run_cli(bipedga_exe, "evolve", str(repo / "experiments" / "smoke.yaml"), "--out", str(run_dir),
+                      "--workers", str(workers))
+        assert res.returncode == 0, res.stdout + res.stderr
+        out[workers] = run_dir
+    return out
+
+
+@pytest.fixture(scope="module")
+def smoke(repo):
+    return load_spec(repo / "experiments" / "smoke.yaml")
+
+
+def _evolutions(run_dir: Path, spec) -> list[store.Evolution]:
+    return [store.read_evolution(run_dir / f"replicate-{r:02d}" / "evolution.h5") for r in range(spec.run.replicates)]
+
+
+# -- layout -------------------------------------------------------------------------
+
+
+def test_run_layout(runs, smoke):
+    run_dir = runs[1]
+    G, P = smoke.ga.generations, smoke.ga.population
+    L = 60
+    assert (run_dir / "spec.yaml").is_file() and (run_dir / "best.h5").is_file()
+    assert sorted(p.name for p in run_dir.iterdir()) == ["best.h5", "replicate-00", "replicate-01", "spec.yaml"]
+    stored = load_spec(run_dir / "spec.yaml")
+    assert stored.science_hash() == smoke.science_hash() and stored.run.workers == 1
+    for r in range(smoke.run.replicates):
+        rep = run_dir / f"replicate-{r:02d}"
+        assert (rep / "best.h5").is_file()
+        with h5py.File(rep / "evolution.h5", "r") as f:
+            assert f.attrs["format"] == store.FORMAT and f.attrs["kind"] == "evolution"
+            assert f.attrs["status"] == "complete" and f.attrs["generations_complete"] == G
+            assert int(f.attrs["replicate"]) == r and int(f.attrs["seed"]) == smoke.run.seed
+            assert spec_from_text(str(f.attrs["spec"])).science_hash() == smoke.science_hash()
+            g = f["generations"]
+            assert g["fitness"].shape == (G, P) and g["fitness"].dtype == np.float64
+            assert g["genomes"].shape == (G, P, L)
+            assert g["steps"].shape == (G, P) and g["stop_reason"].shape == (G, P)
+            assert list(g["stop_reason"].attrs["names"]) == list(episode.STOP_REASONS)
+            c = f["champions"]
+            assert c["fitness"].shape == (G,) and c["genome"].shape == (G, L)
+            keys = sorted(c["trajectories"].keys())
+            assert keys and keys[0] == "0000" and all(len(k) == 4 and k.isdigit() for k in keys)
+            for k in keys:
+                t = c[f"trajectories/{k}"]
+                assert set(episode.TRAJECTORY_FIELDS) | {"hidden"} == set(t.keys())
+                n = t["time"].shape[0]
+                assert 0 < n <= smoke.episode.steps
+                for name, shape in episode.TRAJECTORY_FIELDS.items():
+                    assert t[name].shape == (n,) + shape, name
+
+
+@pytest.mark.skipif(shutil.which("h5dump") is None, reason="h5dump not installed (Debian package hdf5-tools)")
+def test_run_files_are_readable_with_h5dump(runs):
+    for path in sorted(runs[1].rglob("*.h5")):
+        res = subprocess.run(["h5dump", "-H", str(path)], check=False, capture_output=True, text=True, timeout=60)
+        assert res.returncode == 0, f"{path}: {res.stderr}"
+        assert 'ATTRIBUTE "format"' in res.stdout
+
+
+def test_trajectories_stored_when_the_champion_changed(runs, smoke):
+    assert smoke.record.champion_trajectories == "changed"
+    for ev in _evolutions(runs[1], smoke):
+        changed = [0] + [g for g in range(1, ev.generations)
+                         if not np.array_equal(ev.champion_genome[g], ev.champion_genome[g - 1])]
+        assert ev.trajectory_generations == changed
+
+
+# -- the results --------------------------------------------------------------------
+
+
+def test_one_and_two_workers_give_identical_runs(runs, smoke):
+    for a, b in zip(_evolutions(runs[1], smoke), _evolutions(runs[2], smoke)):
+        assert np.array_equal(a.fitness, b.fitness)
+        assert np.array_equal(a.genomes, b.genomes)
+        assert np.array_equal(a.steps, b.steps) and np.array_equal(a.stop_reason, b.stop_reason)
+        assert np.array_equal(a.champion_fitness, b.champion_fitness)
+        assert np.array_equal(a.champion_genome, b.champion_genome)
+        assert a.trajectory_generations == b.trajectory_generations
+        for g in a.trajectory_generations:
+            ta, tb = store.read_trajectory(a.path, g), store.read_trajectory(b.path, g)
+            assert all(np.array_equal(ta[k], tb[k]) for k in ta)
+    ca, cb = store.read_champion(runs[1] / "best.h5"), store.read_champion(runs[2] / "best.h5")
+    assert ca.fitness == cb.fitness and np.array_equal(ca.genome, cb.genome)
+
+
+def test_replicates_differ(runs, smoke):
+    a, b = _evolutions(runs[1], smoke)
+    assert not np.array_equal(a.genomes[0], b.genomes[0])
+
+
+def test_stored_champions_resimulate_to_their_fitness(runs, smoke):
+    run_dir = runs[1]
+    for ev in _evolutions(run_dir, smoke):
+        spec = spec_from_text(str(ev.attrs["spec"]))
+        for g in range(ev.generations):
+            champ = int(np.flatnonzero(ev.fitness[g] == ev.champion_fitness[g])[0])
+            assert np.array_equal(ev.genomes[g, champ], ev.champion_genome[g])
+            r = episode.evaluate(spec, ev.champion_genome[g], record=g in ev.trajectory_generations)
+            assert r.fitness == ev.champion_fitness[g], f"replicate {ev.attrs['replicate']} generation {g}"
+            assert (r.steps, r.stop_reason) == (ev.steps[g, champ], ev.stop_reason[g, champ])
+            if r.trajectory is not None:
+                stored = store.read_trajectory(ev.path, g)
+                assert all(np.array_equal(stored[k], r.trajectory[k]) for k in stored)
+        rep_best = store.read_champion(ev.path.parent / "best.h5")
+        assert rep_best.fitness == ev.champion_fitness.max()
+        assert episode.evaluate(spec_from_text(rep_best.spec_text), rep_best.genome).fitness == rep_best.fitness
+    best = store.read_champion(run_dir / "best.h5")
+    assert best.fitness == max(ev.champion_fitness.max() for ev in _evolutions(run_dir, smoke))
+    r = episode.evaluate(spec_from_text(best.spec_text), best.genome, record=True)
+    assert r.fitness == best.fitness and (r.steps, r.stop_reason) == (best.steps, best.stop_reason)
+    assert all(np.array_equal(best.trajectory[k], r.trajectory[k]) for k in best.trajectory)
+
+
+def test_every_stored_genome_resimulates_to_its_fitness(runs, smoke):
+    ev = _evolutions(runs[2], smoke)[1]
+    spec = spec_from_text(str(ev.attrs["spec"]))
+    res = episode.evaluate_chunk(spec, ev.genomes.reshape(-1, ev.genomes.shape[-1]))
+    assert np.array_equal(res[:, 0], ev.fitness.reshape(-1))
+    assert np.array_equal(res[:, 1], ev.steps.reshape(-1)) and np.array_equal(res[:, 2], ev.stop_reason.reshape(-1))
+
+
+def test_elitism(runs, smoke):
+    keep = smoke.ga.n_keep
+    for ev in _evolutions(runs[1], smoke):
+        assert np.all(np.diff(ev.champion_fitness) >= 0)
+        np.testing.assert_array_equal(ev.champion_fitness, ev.fitness.max(axis=1))
+        for g in range(1, ev.generations):
+            order = np.argsort(-ev.fitness[g - 1], kind="stable")[:keep]
+            # The kept genomes come first, with the fitness they were given before.
+            assert np.array_equal(ev.genomes[g, :keep], ev.genomes[g - 1, order])
+            assert np.array_equal(ev.fitness[g, :keep], ev.fitness[g - 1, order])
+        assert np.all(np.abs(ev.genomes) <= 1) and np.array_equal(ev.genomes, np.round(ev.genomes, smoke.ga.decimals))
+
+
+def die_once_then_evaluate(marker: str, spec, genomes):
+    """Kills its worker process the first time it runs (as a crash inside the physics engine would)."""
+    if not os.path.exists(marker):
+        Path(marker).write_text("died")
+        os._exit(1)
+    return episode.evaluate_chunk(spec, genomes)
+
+
+def test_worker_death_is_survived_with_identical_results(tmp_path, make_spec, random_genome):
+    spec = make_spec(episode={"steps": 60})
+    genomes = np.array([random_genome(seed=s) for s in range(4)])
+    marker = str(tmp_path / "died")
+    ex = LocalExecutor(2)
+    try:
+        out = ex.map(die_once_then_evaluate, [(marker, spec, genomes[:2]), (marker, spec, genomes[2:])])
+    finally:
+        ex.close()
+    assert ex.restarts == 1 and os.path.exists(marker)
+    assert np.array_equal(np.concatenate(out), episode.evaluate_chunk(spec, genomes))
+
+
+def test_inline_executor_gives_the_same_population_results(make_spec, random_genome):
+    spec = make_spec(episode={"steps": 60}, run={"chunk_size": 3})
+    genomes = np.array([random_genome(seed=s) for s in range(7)])
+    inline = evaluate_population(spec, genomes, InlineExecutor())
+    assert inline.shape == (7, 3)
+    assert np.array_equal(inline, episode.evaluate_chunk(spec, genomes))
+
+
+# -- refusals -----------------------------------------------------------------------
+
+
+def test_existing_run_is_refused_without_overwrite(runs, bipedga_exe, repo):
+    run_dir = runs[1]
+    before = snapshot(run_dir)
+    res = run_cli(bipedga_exe, "evolve", str(repo / "experiments" / "smoke.yaml"), "--out", str(run_dir), "--workers", "1")
+    assert res.returncode != 0
+    lines = error_lines(res)
+    assert len(lines) == 1, res.stderr
+    assert str(run_dir) in lines[0] and "--overwrite" in lines[0] and "Traceback" not in res.stderr
+    assert snapshot(run_dir) == before
+
+
+def test_overwrite_replaces_a_run_with_the_same_results(runs, bipedga_exe, repo, tmp_path, smoke):
+    copy = tmp_path / "again"
+    shutil.copytree(runs[1], copy)
+    (copy / "stray.txt").write_text("left over")
+    res = run_cli(bipedga_exe, "evolve", str(repo / "experiments" / "smoke.yaml"), "--out", str(copy), "--workers", "1",
+                  "--overwrite")
+    assert res.returncode == 0, res.stderr
+    assert not (copy / "stray.txt").exists()
+    for a, b in zip(_evolutions(runs[1], smoke), _evolutions(copy, smoke)):
+        assert np.array_equal(a.fitness, b.fitness) and np.array_equal(a.champion_genome, b.champion_genome)
+
+
+@pytest.mark.parametrize("text, field", [
+    ("name: bad\nga:\n  populaton: 8\n", "ga.populaton"),
+    ("name: bad\nepisode:\n  steps: -5\n", "episode.steps"),
+    ("name: bad\ncontroller: centralised\n", "controller"),
+])
+def test_bad_spec_fails_in_one_line_and_creates_nothing(bipedga_exe, tmp_path, text, field):
+    spec = tmp_path / "bad.yaml"
+    spec.write_text(text)
+    out = tmp_path / "run"
+    res = run_cli(bipedga_exe, "evolve", str(spec), "--out", str(out), cwd=tmp_path)
+    assert res.returncode != 0
+    lines = error_lines(res)
+    assert len(lines) == 1 and field in lines[0] and str(spec) in lines[0], res.stderr
+    assert not out.exists() and not (tmp_path / "runs").exists()
+
+
+def test_missing_spec_file(bipedga_exe, tmp_path):
+    res = run_cli(bipedga_exe, "evolve", str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "run"))
+    assert res.returncode != 0 and len(error_lines(res)) == 1 and "not found" in res.stderr
+    assert not (tmp_path / "run").exists()
+
+
+def test_validate(bipedga_exe, repo):
+    res = run_cli(bipedga_exe, "validate", str(repo / "experiments" / "smoke.yaml"))
+    assert res.returncode == 0, res.stderr
+    assert "genome length 60" in res.stdout and "population: 8" in res.stdout
+
+
+# -- version and help ---------------------------------------------------------------
+
+
+def test_version(bipedga_exe):
+    res = run_cli(bipedga_exe, "--version")
+    assert res.returncode == 0 and res.stdout.strip() == f"bipedga {bipedga.__version__}"
+
+
+def test_help_on_every_command(bipedga_exe):
+    commands = sorted(typer.main.get_command(app).commands)
+    assert {"evolve", "validate", "resume"} <= set(commands)
+    res = run_cli(bipedga_exe, "--help")
+    assert res.returncode == 0
+    for name in commands:
+        assert name in res.stdout
+    for name in commands:
+        res = run_cli(bipedga_exe, name, "--help")
+        assert res.returncode == 0, f"{name} --help: {res.stderr}"
+        assert "Usage" in res.stdout and name in res.stdout and "Traceback" not in res.stderr
