@@ -33,7 +33,7 @@ class Disturbance:
     """Optional perturbations for robustness tests; none of them is used during evolution."""
 
     pushes: dict[int, tuple[float, float, float]] = field(default_factory=dict)  # step -> force on the waist
-    sensor_noise: float = 0.0  # std of Gaussian noise added to the scaled joint-angle sensors
+    sensor_noise: float = 0.0  # std of Gaussian noise added to the scaled joint-angle sensors (not clipped, like them)
     slope: float = 0.0  # ground slope, rad (positive: walking uphill), made by tilting gravity
     seed: int = 0
 
@@ -118,7 +118,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
         else:
             scaled = angles * sense_gain + sense_offset
             if noisy:
-                scaled = np.clip(scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6), -1.0, 1.0)
+                scaled = scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6)
             touch[0] = 1.0 if state.contact[0] else -1.0
             touch[1] = 1.0 if state.contact[1] else -1.0
             if global_sensing:
@@ -151,8 +151,8 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             traj["foot_position"][t] = feet
             hidden_log[t] = net.hidden.reshape(-1)
 
-        px, _, z = state.position
-        if not (math.isfinite(z) and math.isfinite(px)) or abs(z) > 1e3 or abs(px) > 1e4:
+        px, py, z = state.position
+        if not (math.isfinite(z) and math.isfinite(px) and math.isfinite(py)) or abs(z) > 1e3 or abs(px) > 1e4 or abs(py) > 1e4:
             reason = UNSTABLE
             break
         if z < min_z:

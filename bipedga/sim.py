@@ -126,6 +126,9 @@ class World:
         # Turn off PyBullet's default velocity motors; bipedga drives every joint itself each step.
         pb.setJointMotorControlArray(self.robot, self.joints, pb.VELOCITY_CONTROL, targetVelocities=[0.0] * 6,
                                      forces=[0.0] * 6, physicsClientId=c)
+        # Find the start pose's contacts now, so the first reading has both feet on the ground
+        # (the paper: "both haptic sensors are 1"); later steps are unchanged by it.
+        pb.performCollisionDetection(physicsClientId=c)
 
     # -- stepping -----------------------------------------------------------------
     def drive(self, target_velocities: list[float], max_torque: float) -> None:

@@ -36,14 +36,14 @@ class _Section(BaseModel):
 class BodySpec(_Section):
     """Geometry and masses of the biped (Table 1 of the paper)."""
 
-    segment_length: float = Field(1.6, gt=0, description="[L] Length of each upper and lower leg, ul (Table 1's 'h = 8 ul' is 8 socket radii).")
-    socket_radius: float = Field(0.2, gt=0, description="[P] Radius of the spherical hip and knee sockets, ul.")
-    socket_mass: float = Field(1.0, gt=0, description="[P] Mass of each socket, um (the unit of mass).")
-    knee_height: float = Field(1.8, gt=0, description="[L] Height of the knee axis above the ground in the start pose, ul; the hips are one segment higher (3.4 ul) and the foot's axis lies foot_radius above the ground, so the lower leg's end sits inside the foot.")
-    hip_separation: float = Field(1.6, gt=0, description="[L] Distance between the two hip joints, ul (the waist's length).")
-    foot_radius: float = Field(0.4, gt=0, description="[P] Radius of the cylindrical feet, ul.")
-    foot_length: float = Field(0.8, gt=0, description="[P] Length of the feet along the walking direction, ul.")
-    foot_mass: float = Field(1.0, gt=0, description="[P] Mass of each foot, um.")
+    segment_length: float = Field(1.6, gt=0, le=100, description="[L] Length of each upper and lower leg, ul (Table 1's 'h = 8 ul' is 8 socket radii).")
+    socket_radius: float = Field(0.2, gt=0, le=100, description="[P] Radius of the spherical hip and knee sockets, ul.")
+    socket_mass: float = Field(1.0, gt=0, le=1e4, description="[P] Mass of each socket, um (the unit of mass).")
+    knee_height: float = Field(1.8, gt=0, le=100, description="[L] Height of the knee axis above the ground in the start pose, ul; the hips are one segment higher (3.4 ul) and the foot's axis lies foot_radius above the ground, so the lower leg's end sits inside the foot.")
+    hip_separation: float = Field(1.6, gt=0, le=100, description="[L] Distance between the two hip joints, ul (the waist's length).")
+    foot_radius: float = Field(0.4, gt=0, le=100, description="[P] Radius of the cylindrical feet, ul.")
+    foot_length: float = Field(0.8, gt=0, le=100, description="[P] Length of the feet along the walking direction, ul.")
+    foot_mass: float = Field(1.0, gt=0, le=1e4, description="[P] Mass of each foot, um.")
     radius_range: tuple[float, float] = Field((0.04, 0.16), description="[P] Radius of legs and waist mapped from a morphology gene in [-1, 1], ul.")
     mass_range: tuple[float, float] = Field((0.1, 0.4), description="[P] Mass of legs and waist mapped from a morphology gene in [-1, 1], um.")
     hip_pitch_range: tuple[float, float] = Field((-math.pi / 7, math.pi / 7), description="[D] Hip pitch range of motion, rad; positive is flexion (foot forward). Alternatives in the paper's glyphs: +-pi/9, +-pi/4.")

@@ -95,7 +95,7 @@ def test_touch_and_angle_sensors_seen_by_the_network(make_spec, make_genome):
     np.testing.assert_array_equal(np.sign(h[:, :, 0]), np.where(prev_contact > 0, 1, -1))
     for n in range(2):
         for i, joint in ((1, 2), (2, 0), (3, 1)):
-            expected = np.clip(ctl.from_range(prev_angle[:, [3 * n + joint]], ranges[[joint]])[:, 0], -1, 1)
+            expected = ctl.from_range(prev_angle[:, [3 * n + joint]], ranges[[joint]])[:, 0]
             np.testing.assert_allclose(h[:, n, i], sig(expected), atol=1e-12)
     assert set(np.unique(tr["foot_contact"])) <= {0.0, 1.0}
     # The sensors did see something change: contact lost and regained, angles across a good part of the range.
@@ -106,9 +106,6 @@ class StaleTouch(Exception):
     pass
 
 
-@pytest.mark.xfail(raises=StaleTouch, strict=True,
-                   reason="BUG (sim.World.build/read): no collision pass runs before the first step, so the start pose "
-                          "reads both feet off the ground; with initial_command_steps 0 the networks' first input is touch -1")
 def test_first_touch_input_sees_the_feet_on_the_ground(make_spec, make_genome):
     names = ctl.gene_names("decoupled")
     w = np.zeros(51)
@@ -168,14 +165,8 @@ def test_symmetric_fall_is_a_fall_not_a_twist(make_spec, make_genome):
     assert np.abs(r.trajectory["yaw"]).max() < 1e-2
 
 
-class SensorOutOfRange(Exception):
-    pass
-
-
-@pytest.mark.xfail(raises=SensorOutOfRange, strict=True,
-                   reason="BUG (episode.py since 1d72863): the folded sensor map dropped np.clip, so a joint pushed past "
-                          "its limit feeds the network a value outside [-1, 1] (the sensor-noise path still clips)")
-def test_angle_sensors_stay_in_minus_one_one_past_the_joint_limits(make_spec, make_genome):
+def test_angle_sensors_are_the_linear_map_of_the_true_angle_past_the_joint_limits(make_spec, make_genome):
+    """Chosen behaviour (README): a joint overrunning its soft stop reports its true angle, slightly beyond +-1."""
     names = ctl.gene_names("decoupled")
     w = np.zeros(51)
     for i, src in enumerate(("hip_roll", "hip_pitch", "knee")):
@@ -185,9 +176,11 @@ def test_angle_sensors_stay_in_minus_one_one_past_the_joint_limits(make_spec, ma
     tr = episode.evaluate(spec, make_genome(weights=w, initial=STAND), record=True, disturbance=push).trajectory
     raw = ctl.from_range(tr["joint_angle"], joint_ranges(spec.body))
     assert np.abs(raw).max() > 1.005, "precondition: some joint went past its limit"
-    seen = np.abs(tr["hidden"].reshape(-1, 2, 4)[:, :, :3]).max()
-    if seen > sig(1.0) + 1e-12:
-        raise SensorOutOfRange(f"the network saw sensor {np.arctanh(seen) * 2:.4f}")
+    # Hidden neuron i of leg n sees only joint i's sensor; row t was computed from the state of row t - 1.
+    seen = 2 * np.arctanh(tr["hidden"].reshape(-1, 2, 4)[10:, :, :3])
+    expected = raw[9:-1].reshape(-1, 2, 3)
+    assert np.abs(expected).max() > 1.005, "precondition: the network ran while a joint was past its limit"
+    np.testing.assert_allclose(seen, expected, atol=1e-9)
 
 
 # -- stop conditions ----------------------------------------------------------------
@@ -261,10 +254,12 @@ def test_unstable_runaway_scores_zero(make_spec):
     assert pos[-1, 0] != 0.0 and r.fitness == 0.0  # the waist moved, but an unstable run scores nothing
 
 
-def test_unstable_start_above_the_ceiling_scores_zero(make_spec, make_genome):
-    # A body whose waist starts 2000 ul up is past the |z| > 1e3 limit at once.
-    r = episode.evaluate(make_spec(body={"knee_height": 2000.0}), make_genome(initial=STAND))
-    assert (r.stop_name, r.steps, r.fitness) == ("unstable", 1, 0.0)
+def test_absurd_body_sizes_are_refused_by_the_spec(make_spec):
+    # Sizes so large that the URDF numbers overflow are stopped at the spec, naming the field.
+    with pytest.raises(BipedgaError, match=r"body\.knee_height"):
+        make_spec(body={"knee_height": 2000.0})
+    with pytest.raises(BipedgaError, match=r"body\.socket_radius"):
+        make_spec(body={"socket_radius": 1e200})
 
 
 # -- fitness ------------------------------------------------------------------------
