@@ -232,3 +232,13 @@ def test_paper_scale_experiments(repo, name, controller):
     assert s.controller.value == controller
     assert (s.ga.population, s.ga.generations, s.run.replicates, s.episode.steps) == (200, 300, 6, 2000)
     assert (s.ga.n_keep, s.ga.n_crossover, s.ga.n_mutants) == (100, 50, 50)
+
+
+def test_readme_spec_reference_is_the_generated_table():
+    """README's spec reference is spec.reference_table() verbatim, so docs cannot drift from the model."""
+    from pathlib import Path
+
+    from bipedga.spec import reference_table
+
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    assert reference_table() in readme
