@@ -64,13 +64,14 @@ def check_reproduces(champ: store.Champion, spec: Spec) -> EpisodeResult:
         raise BipedgaError(f"{where} stopped after {result.steps} steps ({result.stop_name}), the file stores "
                            f"{champ.steps} steps ({STOP_REASONS[champ.stop_reason]})")
     for name, stored in (champ.trajectory or {}).items():
-        if name in result.trajectory and not np.array_equal(result.trajectory[name], stored):
+        if name in result.trajectory and not np.array_equal(result.trajectory[name], stored, equal_nan=True):
             raise BipedgaError(f"{where} reproduces the fitness but not the stored trajectory '{name}'")
     return result
 
 
-def _frame_every(spec: Spec, video: VideoOptions) -> int:
-    return max(1, round(video.speed / (video.fps * spec.physics.time_step)))
+def _camera_height(spec: Spec) -> float:
+    # Fixed at half the standing height: following the waist's bobbing would shake the picture.
+    return start_height(spec.body) / 2
 
 
 class _Filmer:
@@ -79,10 +80,10 @@ class _Filmer:
     def __init__(self, spec: Spec, video: VideoOptions) -> None:
         import imageio_ffmpeg
 
-        self.every = _frame_every(spec, video)
+        self.every = max(1, round(video.speed / (video.fps * spec.physics.time_step)))
         self.dt = spec.physics.time_step
         self.options = video
-        self.height_target = start_height(spec.body) / 2  # fixed: the waist's bobbing would shake the picture
+        self.height_target = _camera_height(spec)
         self.target: np.ndarray | None = None
         self.frames = 0
         fps = video.speed / (self.every * self.dt)  # exactly `speed` times real time
@@ -140,11 +141,12 @@ class _GuiPacer:
 
     def __init__(self, spec: Spec, speed: float) -> None:
         self.dt = spec.physics.time_step / speed
+        self.height = _camera_height(spec)
         self.t0 = time.perf_counter()
 
     def __call__(self, world: World, t: int, state) -> None:
         if t % 4 == 0:
-            world.aim_gui_camera((state.position[0], state.position[1], 1.7))
+            world.aim_gui_camera((state.position[0], state.position[1], self.height))
         wait = self.t0 + (t + 1) * self.dt - time.perf_counter()
         if wait > 0:
             time.sleep(wait)

@@ -95,7 +95,7 @@ def _mean_sd(values: list[float], spec: str = ".3f", basis: str = "") -> str:
     """'mean +- sd' over the finite values, with how many there were out of how many ('n/a' if none)."""
     v = np.array([x for x in values if x is not None and math.isfinite(x)])
     if v.size == 0:
-        return "n/a" + (f" ({basis})" if basis else "")
+        return "n/a" + (f" (0 of {len(values)} {basis})" if basis else "")
     text = fmt(float(v.mean()), spec) + (f" \u00b1 {v.std():{spec}}" if v.size > 1 else "")
     return text + (f" ({v.size} of {len(values)} {basis})" if basis else "")
 
