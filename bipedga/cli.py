@@ -215,6 +215,90 @@ def report(
         console.print(f"wrote {path}", highlight=False)
 
 
+@app.command()
+def compare(
+    run_dirs: list[Path] = typer.Argument(..., metavar="RUN_DIR...", help="Two or more run directories, one per condition."),
+    steps: int = typer.Option(5000, "--steps", "-n", help="Steps to re-run each champion (the paper used 5000)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Where compare.md, compare.csv and compare.png go."),
+) -> None:
+    """Statistics across conditions: Mann-Whitney U and effect size on each metric of the replicates' champions."""
+    from bipedga import compare as cp
+    from bipedga.plots import _save, compare_figure
+    from bipedga.report import default_out
+
+    if len(run_dirs) < 2:
+        raise BipedgaError("compare needs at least two run directories")
+    conditions = [cp.load_condition(d, steps=steps, progress=_loading) for d in run_dirs]
+    names = [c.name for c in conditions]
+    for c in conditions:  # two runs of one spec name are told apart by their folders
+        if names.count(c.name) > 1:
+            c.name = f"{c.name} ({c.run_dir.name})"
+    tests = cp.compare(conditions)
+    summary = Table(title="conditions")
+    for col in ["condition", "replicates", "stable walkers"] + [f"median {m}" for m in cp.METRICS]:
+        summary.add_column(col, justify="right")
+    for row in cp.summary_rows(conditions):
+        summary.add_row(*row)
+    console.print(summary)
+    table = Table(title=f"Mann-Whitney U, champions re-run for {steps} steps")
+    for col in cp.HEADER:
+        table.add_column(col, justify="right")
+    for row in cp.table_rows(tests):
+        table.add_row(*row)
+    console.print(table)
+    out_dir = out if out is not None else default_out(run_dirs)
+    paths = cp.write_outputs(conditions, tests, out_dir)
+    paths.append(_save(compare_figure(conditions, cp.METRICS), out_dir / "compare.png"))
+    for path in paths:
+        console.print(f"wrote {path}", highlight=False)
+
+
+@app.command()
+def robustness(
+    champion: Path = typer.Argument(..., metavar="CHAMPION.h5", help="A champion file (best.h5)."),
+    steps: int = typer.Option(5000, "--steps", "-n", help="Steps of each trial (the paper's re-run length)."),
+    trials: int = typer.Option(10, "--trials", help="Trials per level for pushes and noise (a slope needs one)."),
+    seed: int = typer.Option(0, "--seed", help="Seed of every push time, direction and noise stream."),
+    workers: int = typer.Option(2, "--workers", "-w", help="Worker processes (0: this process)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Where robustness.csv and robustness.png go (default: beside the champion)."),
+) -> None:
+    """Pushes (lateral, frontal), sensor noise and slopes of increasing level: the fraction of trials survived."""
+    import csv
+
+    from bipedga import robustness as rb
+    from bipedga.executor import make_executor
+    from bipedga.plots import _save, robustness_figure
+    from bipedga.replay import load_champion
+
+    if steps < 1 or trials < 1:
+        raise BipedgaError("--steps and --trials must be at least 1")
+    champ, spec = load_champion(champion)
+    executor = make_executor(spec.run.model_copy(update={"workers": workers, "executor": "local"}))
+    try:
+        rows = rb.robustness(spec, champ.genome, executor, steps=steps, trials=trials, seed=seed)
+    finally:
+        executor.close()
+    table = Table(title=f"{champion}: robustness over {steps} steps (seed {seed})")
+    for col in ("test", "level", "survived", "fraction", "mean distance (ul)"):
+        table.add_column(col, justify="right")
+    for r in rows:
+        table.add_row(r.test, f"{r.level:g}", f"{r.survived}/{r.trials}", f"{r.fraction:.2f}", f"{r.mean_distance:.3f}")
+    console.print(table)
+    out_dir = out if out is not None else champion.parent
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        csv_path = out_dir / "robustness.csv"
+        with open(csv_path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["test", "level", "trials", "survived", "fraction", "mean_distance_ul"])
+            for r in rows:
+                w.writerow([r.test, r.level, r.trials, r.survived, r.fraction, r.mean_distance])
+    except OSError as exc:
+        raise BipedgaError(f"{out_dir}: cannot write robustness results: {exc.strerror or exc}") from None
+    png = _save(robustness_figure(rows, f"{champ.controller}: {champion}", rb.UNITS), out_dir / "robustness.png")
+    console.print(f"wrote {csv_path}\nwrote {png}", highlight=False)
+
+
 def _size(text: str) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))

@@ -74,3 +74,47 @@ def pair_test(metric: str, a: Condition, b: Condition) -> PairTest:
 def compare(conditions: list[Condition]) -> list[PairTest]:
     """Every metric for every pair of conditions, in the order given."""
     return [pair_test(m, a, b) for a, b in combinations(conditions, 2) for m in METRICS]
+
+
+HEADER = ["metric", "A", "B", "median A", "median B", "U", "p", "effect r (A vs B)"]
+
+
+def table_rows(tests: list[PairTest]) -> list[list[str]]:
+    def f(x: float, spec: str = ".3f") -> str:
+        return "n/a" if not math.isfinite(x) else format(x, spec)
+
+    return [[t.metric, t.a, t.b, f(t.median_a), f(t.median_b), f(t.u, ".1f"), f(t.p, ".4f"), f(t.effect, "+.2f")]
+            for t in tests]
+
+
+def summary_rows(conditions: list[Condition]) -> list[list[str]]:
+    """Per condition: replicates, stable walkers and each metric's median."""
+    rows = []
+    for c in conditions:
+        med = [format(float(np.nanmedian(c.values[m])), ".3f") if np.isfinite(c.values[m]).any() else "n/a" for m in METRICS]
+        rows.append([c.name, str(c.replicates), f"{c.stable} of {c.replicates}"] + med)
+    return rows
+
+
+def write_outputs(conditions: list[Condition], tests: list[PairTest], out_dir: Path) -> list[Path]:
+    """compare.md (both tables) and compare.csv (the tests)."""
+    import csv
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sh = ["condition", "replicates", "stable walkers"] + [f"median {m}" for m in METRICS]
+
+    def md(header: list[str], body: list[list[str]]) -> str:
+        return "\n".join(["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+                         + ["| " + " | ".join(r) + " |" for r in body])
+
+    text = ("# Conditions compared\n\n" + md(sh, summary_rows(conditions)) +
+            "\n\nTwo-sided Mann-Whitney U on the replicates' champions; effect r = 2U/(n_A n_B) - 1 "
+            "(+1: every A above every B).\n\n" + md(HEADER, table_rows(tests)) + "\n")
+    md_path, csv_path = out_dir / "compare.md", out_dir / "compare.csv"
+    md_path.write_text(text)
+    with open(csv_path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["metric", "a", "b", "median_a", "median_b", "u", "p", "effect_r"])
+        for t in tests:
+            w.writerow([t.metric, t.a, t.b, t.median_a, t.median_b, t.u, t.p, t.effect])
+    return [md_path, csv_path]

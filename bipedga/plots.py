@@ -301,3 +301,50 @@ def plot_run(run_dir: Path, out_dir: Path | None = None, fmt: str = "png", steps
             raise BipedgaError(f"{path}: cannot write the figure: {exc.strerror or exc}") from None
         written.append(path)
     return written
+
+
+# -- beyond the paper: conditions compared, robustness ------------------------------------------
+def _save(fig: Figure, path: Path) -> Path:
+    try:
+        fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    except OSError as exc:
+        raise BipedgaError(f"{path}: cannot write the figure: {exc.strerror or exc}") from None
+    return path
+
+
+def compare_figure(conditions, metrics: dict[str, tuple[str, object]]) -> Figure:
+    """One panel per metric: a box per condition with every replicate's champion as a point."""
+    fig = _figure(3.2 * len(metrics), 4.0)
+    axes = fig.subplots(1, len(metrics), squeeze=False)[0]
+    rng = np.random.default_rng(0)  # jitter only: the points' x offsets carry no information
+    for ax, (metric, (label, _)) in zip(axes, metrics.items()):
+        data = [c.values[metric][np.isfinite(c.values[metric])] for c in conditions]
+        ax.boxplot([d if len(d) else [np.nan] for d in data], widths=0.5, showfliers=False)
+        for i, d in enumerate(data):
+            ax.scatter(i + 1 + rng.uniform(-0.12, 0.12, len(d)), d, s=18, zorder=3,
+                       color=_replicate_colour(i, max(len(data), 2)), edgecolor="k", linewidth=0.4)
+        ax.set_xticks(range(1, len(conditions) + 1), [c.name for c in conditions], rotation=30, ha="right")
+        ax.set_title(label, fontsize=9)
+        ax.grid(axis="y", alpha=0.3)
+    fig.suptitle("champions of each replicate, by condition")
+    return fig
+
+
+def robustness_figure(rows, title: str, units: dict[str, str]) -> Figure:
+    """Survival fraction against disturbance level, one panel per test."""
+    tests = list(dict.fromkeys(r.test for r in rows))
+    fig = _figure(3.3 * len(tests), 3.6)
+    axes = fig.subplots(1, len(tests), squeeze=False)[0]
+    for ax, test in zip(axes, tests):
+        rs = [r for r in rows if r.test == test]
+        ax.plot([r.level for r in rs], [r.fraction for r in rs], "o-", color="tab:blue")
+        for r in rs:
+            ax.annotate(f"{r.survived}/{r.trials}", (r.level, r.fraction), textcoords="offset points",
+                        xytext=(0, 6), ha="center", fontsize=7)
+        ax.set_ylim(-0.05, 1.15)
+        ax.set_xlabel(units.get(test, "level"))
+        ax.set_title(test.replace("_", " "))
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("fraction surviving the whole re-run")
+    fig.suptitle(title)
+    return fig

@@ -1,0 +1,114 @@
+"""compare and robustness on small runs made here: real evolutions, real re-runs, real statistics."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import mannwhitneyu
+
+from bipedga import compare as cp
+from bipedga import evolve, robustness as rb
+from bipedga.executor import InlineExecutor, LocalExecutor
+from bipedga.replay import load_champion
+
+
+@pytest.fixture(scope="module")
+def two_conditions(tmp_path_factory, make_spec) -> tuple[Path, Path]:
+    """Decoupled and global sensing, 3 replicates each: population 8, 3 generations, 200-step episodes."""
+    root = tmp_path_factory.mktemp("conditions")
+    dirs = []
+    for controller in ("decoupled", "global_sensing"):
+        spec = make_spec(name=controller, controller=controller, episode={"steps": 200},
+                         run={"replicates": 3, "workers": 0, "seed": 11})
+        path = root / controller
+        evolve.prepare_run_dir(path, spec)
+        evolve.evolve(spec, path, InlineExecutor())
+        dirs.append(path)
+    return dirs[0], dirs[1]
+
+
+def test_condition_values_are_the_replicates_champions(two_conditions):
+    cond = cp.load_condition(two_conditions[0], steps=300)
+    assert cond.replicates == 3 and cond.name == "decoupled"
+    best = [load_champion(two_conditions[0] / f"replicate-{r:02d}" / "best.h5")[0].fitness for r in range(3)]
+    np.testing.assert_array_equal(cond.values["final_fitness"], best)
+    assert set(cond.values) == set(cp.METRICS)
+    assert all(len(v) == 3 for v in cond.values.values())
+
+
+def test_pair_test_matches_scipy_and_effect_size_has_the_right_sign():
+    a = cp.Condition("a", Path("a"), {m: np.array([3.0, 4.0, 5.0, 6.0]) for m in cp.METRICS}, 0, 4)
+    b = cp.Condition("b", Path("b"), {m: np.array([0.0, 1.0, 2.0, 2.5]) for m in cp.METRICS}, 0, 4)
+    t = cp.pair_test("distance", a, b)
+    ref = mannwhitneyu([3, 4, 5, 6], [0, 1, 2, 2.5], alternative="two-sided")
+    assert (t.u, t.p) == (float(ref.statistic), float(ref.pvalue))
+    assert t.effect == 1.0  # every A above every B
+    assert cp.pair_test("distance", b, a).effect == -1.0
+    same = cp.pair_test("distance", a, a)
+    assert same.effect == 0.0 and same.p == 1.0
+
+
+def test_compare_command_writes_tables_and_figure(two_conditions, tmp_path, bipedga_exe):
+    out = tmp_path / "cmp"
+    res = subprocess.run([str(bipedga_exe), "compare", *map(str, two_conditions), "--steps", "300", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "Mann-Whitney" in res.stdout
+    rows = list(csv.DictReader(open(out / "compare.csv")))
+    assert {r["metric"] for r in rows} == set(cp.METRICS)
+    assert all(r["a"] == "decoupled" and r["b"] == "global_sensing" for r in rows)
+    assert "| decoupled |" in (out / "compare.md").read_text()
+    assert (out / "compare.png").stat().st_size > 10_000
+
+
+def test_compare_needs_two_runs(two_conditions, bipedga_exe):
+    res = subprocess.run([str(bipedga_exe), "compare", str(two_conditions[0])], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 1
+    assert "at least two run directories" in res.stderr
+    assert "Traceback" not in res.stderr
+
+
+def test_robustness_trials_are_deterministic_and_disturb_as_asked(two_conditions, make_spec):
+    champ, spec = load_champion(two_conditions[0] / "best.h5")
+    trials = rb.make_trials(spec, steps=400, trials=3, seed=4)
+    again = rb.make_trials(spec, steps=400, trials=3, seed=4)
+    assert [t.disturbance for t in trials] == [t.disturbance for t in again]
+    other = rb.make_trials(spec, steps=400, trials=3, seed=5)
+    assert [t.disturbance for t in trials] != [t.disturbance for t in other]
+    pushes = [t for t in trials if t.test == "lateral_push" and t.level > 0]
+    for t in pushes:
+        (step, force), = t.disturbance.pushes.items()
+        assert 125 <= step < 400  # after the first second, within the run
+        assert force[0] == 0.0 and abs(force[1]) * spec.physics.time_step == pytest.approx(t.level)
+    assert sum(t.test == "slope" for t in trials) == len(rb.DEFAULT_LEVELS["slope"])  # one trial per slope
+
+
+def test_robustness_is_identical_inline_and_on_workers_and_hard_pushes_topple(two_conditions):
+    champ, spec = load_champion(two_conditions[0] / "best.h5")
+    levels = {"frontal_push": (0.0, 400.0), "sensor_noise": (0.0, 0.1)}
+    inline = rb.robustness(spec, champ.genome, InlineExecutor(), steps=300, trials=2, seed=1, levels=levels)
+    pool = LocalExecutor(2)
+    try:
+        pooled = rb.robustness(spec, champ.genome, pool, steps=300, trials=2, seed=1, levels=levels)
+    finally:
+        pool.close()
+    assert [(r.test, r.level, r.survived, r.mean_distance) for r in inline] == \
+           [(r.test, r.level, r.survived, r.mean_distance) for r in pooled]
+    by = {(r.test, r.level): r for r in inline}
+    assert by[("frontal_push", 0.0)].survived == 2  # the tiny run's champion survives 300 undisturbed steps
+    assert by[("frontal_push", 400.0)].survived == 0  # a shove of 400 um ul/s (about 57 ul/s) topples it
+
+
+def test_robustness_command_writes_csv_and_figure(two_conditions, tmp_path, bipedga_exe):
+    out = tmp_path / "rob"
+    res = subprocess.run([str(bipedga_exe), "robustness", str(two_conditions[0] / "best.h5"), "--steps", "200",
+                          "--trials", "1", "--workers", "0", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.DictReader(open(out / "robustness.csv")))
+    assert {r["test"] for r in rows} == set(rb.TESTS)
+    assert all(0.0 <= float(r["fraction"]) <= 1.0 for r in rows)
+    assert (out / "robustness.png").stat().st_size > 10_000
