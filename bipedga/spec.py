@@ -68,7 +68,7 @@ class ActuatorSpec(_Section):
     """The torsional actuators of Eq. (1): velocity proportional to the angle error, torque capped."""
 
     kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s.")
-    max_torque: float = Field(30.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. Chosen (README, Physics defaults) so that the body cannot stand on one leg by force (the stance hip roll would need about 57) and must rock, yet can stand and step; at 20 evolution at small budgets never learns to stand.")
+    max_torque: float = Field(45.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. Chosen (README, 'Which defaults are recovered'): the body cannot stand on one leg by force (the stance hip roll would need about 57) and must rock, yet open-loop hip sinusoids can walk about 10 ul in 2000 steps, the paper's scale.")
 
 
 class PhysicsSpec(_Section):
