@@ -7,11 +7,16 @@ keeps whatever state the function caches (a PyBullet client, in practice) across
 
 from __future__ import annotations
 
+import logging
 import math
 import multiprocessing as mp
+import signal
+import threading
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, Callable, Protocol, Sequence
+from multiprocessing import resource_tracker
+from contextlib import contextmanager
+from typing import Any, Callable, Iterator, Protocol, Sequence
 
 from bipedga.errors import BipedgaError
 from bipedga.spec import RunSpec
@@ -36,47 +41,108 @@ class InlineExecutor:
         pass
 
 
+@contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Block SIGINT in this thread; processes and threads started meanwhile inherit the block.
+
+    Ctrl-C at a terminal goes to the whole process group. Workers started inside this block
+    never see it (from their first instruction, before they import anything), so only the main
+    process reacts: it stops the run cleanly, with no tracebacks from workers.
+    """
+    # The resource tracker, started on first need, unblocks SIGINT after starting (CPython 3.11's
+    # resource_tracker uses SIG_UNBLOCK, not the previous mask): start it before blocking.
+    resource_tracker.ensure_running()
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+class _WorkerProcess(mp.context.SpawnProcess):
+    """A spawned worker that starts with SIGINT blocked (see _sigint_blocked)."""
+
+    @staticmethod
+    def _Popen(process_obj):
+        with _sigint_blocked():
+            return mp.context.SpawnProcess._Popen(process_obj)
+
+
+class _WorkerContext(mp.context.SpawnContext):
+    # spawn, not fork: a forked child would inherit the parent's open HDF5 files and threads.
+    Process = _WorkerProcess
+
+
 class LocalExecutor:
     """A pool of worker processes on this machine.
 
     A worker that dies (killed, or a crash inside the physics engine) breaks the pool; the
     pool is then rebuilt and the whole batch redone, which gives the same results because
-    every task is deterministic. Workers are replaced after `recycle_tasks` tasks each, which
-    bounds any memory a long-lived physics client may leak.
+    every task is deterministic. A batch that breaks the pool more than `max_restarts` times
+    in a row ends the run.
+
+    After about `recycle_tasks` tasks per worker the whole pool is replaced between two
+    batches, which bounds any memory a long-lived physics client may leak. (Not with
+    ProcessPoolExecutor's max_tasks_per_child: on Python 3.11 to 3.14 a pool using it can stop
+    replacing exited workers and hang, CPython issue gh-115634.)
     """
 
     def __init__(self, workers: int, recycle_tasks: int = 0, max_restarts: int = 3) -> None:
         self.workers = workers
-        self.recycle_tasks = recycle_tasks or None
+        self.recycle_tasks = recycle_tasks
         self.max_restarts = max_restarts
-        self.restarts = 0
+        self.restarts = 0  # pools rebuilt after a worker died, over the executor's life
+        self.recycled = 0  # pools replaced for having run recycle_tasks per worker
         self._pool: ProcessPoolExecutor | None = None
+        self._pool_tasks = 0
 
     @property
     def description(self) -> str:
         return f"local pool of {self.workers} worker process{'es' if self.workers != 1 else ''}"
 
     def _ensure_pool(self) -> ProcessPoolExecutor:
+        if self._pool is not None and self.recycle_tasks and self._pool_tasks >= self.recycle_tasks * self.workers:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+            self.recycled += 1
         if self._pool is None:
-            # spawn, not fork: a forked child would inherit the parent's open HDF5 files and
-            # threads, and max_tasks_per_child needs a non-fork context.
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"),
-                                             max_tasks_per_child=self.recycle_tasks)
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=_WorkerContext())
+            self._pool_tasks = 0
         return self._pool
 
+    def _discard_pool(self) -> None:
+        """Stop the pool at once, killing busy workers rather than waiting for their tasks."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        # No public way to stop busy workers before Python 3.14 (ProcessPoolExecutor.kill_workers).
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in processes:
+            p.kill()
+        for p in processes:
+            p.join()
+
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
+        failures = 0
         while True:
             pool = self._ensure_pool()
             try:
                 futures = [pool.submit(fn, *t) for t in tasks]
-                return [f.result() for f in futures]
+                results = [f.result() for f in futures]
+                self._pool_tasks += len(tasks)
+                return results
             except BrokenProcessPool:
-                self._pool.shutdown(wait=False, cancel_futures=True)
-                self._pool = None
+                self._discard_pool()
+                failures += 1
                 self.restarts += 1
-                if self.restarts > self.max_restarts:
-                    raise BipedgaError(f"worker processes died {self.restarts} times; giving up "
+                if failures > self.max_restarts:
+                    raise BipedgaError(f"worker processes died {failures} times in a row on the same evaluations; giving up "
                                        "(finished generations are saved; resume the run when the cause is fixed)") from None
+            except BaseException:
+                # Ctrl-C, or an error raised inside a task: the batch is abandoned, so stop its workers now.
+                self._discard_pool()
+                raise
 
     def close(self) -> None:
         if self._pool is not None:
@@ -84,32 +150,64 @@ class LocalExecutor:
             self._pool = None
 
 
-class DaskExecutor:
-    """Tasks sent to a dask.distributed cluster: an existing one at `scheduler`, or a local one."""
+_EVALUATION_LOCK = threading.Lock()
 
-    def __init__(self, scheduler: str | None, workers: int, retries: int = 3) -> None:
+
+def _one_at_a_time(fn: Callable[..., Any], *args: Any) -> Any:
+    """Run fn holding this process's lock. A Dask worker may run tasks in several threads, but a
+    process has one physics client (sim.process_world), which two threads must not drive at once."""
+    with _EVALUATION_LOCK:
+        return fn(*args)
+
+
+class DaskExecutor:
+    """Tasks sent to a dask.distributed cluster: an existing one at `scheduler`, or a local one.
+
+    Dask reruns the tasks of a worker that dies elsewhere; a task that kills workers
+    repeatedly (KilledWorker) ends the run.
+    """
+
+    def __init__(self, scheduler: str | None, workers: int, retries: int = 3, timeout: float = 10) -> None:
         try:
             from dask.distributed import Client, LocalCluster
         except ImportError:
             raise BipedgaError("the dask executor needs dask.distributed: pip install 'bipedga[dask]'") from None
         self.retries = retries
         self._cluster = None
-        try:
-            if scheduler:
-                self._client = Client(scheduler, timeout=10)
-                self.description = f"Dask cluster at {scheduler}"
-            else:
-                self._cluster = LocalCluster(n_workers=max(1, workers), threads_per_worker=1, processes=True,
-                                             host="127.0.0.1", dashboard_address=None)
-                self._client = Client(self._cluster)
-                self.description = f"local Dask cluster of {max(1, workers)} workers"
-        except (OSError, TimeoutError) as exc:
-            raise BipedgaError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+        if scheduler:
+            try:
+                self._client = Client(scheduler, timeout=timeout)
+            except Exception as exc:  # OSError, TimeoutError, ValueError for a malformed address, ...
+                raise BipedgaError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+            self.description = f"Dask cluster at {scheduler}"
+        else:
+            n = max(1, workers)
+            try:
+                # Started with SIGINT blocked, so its worker processes (and its event-loop thread) leave Ctrl-C to us.
+                with _sigint_blocked():
+                    self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                                 dashboard_address=None, silence_logs=logging.ERROR)
+                    self._client = Client(self._cluster)
+            except Exception as exc:
+                raise BipedgaError(f"cannot start a local Dask cluster: {exc}") from None
+            self.description = f"local Dask cluster of {n} worker{'s' if n != 1 else ''} on 127.0.0.1"
 
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
+        from dask.distributed import KilledWorker
+
         # pure=False: the same task sent twice (a resumed run) must run, not hit a cache.
-        futures = [self._client.submit(fn, *t, pure=False, retries=self.retries) for t in tasks]
-        return self._client.gather(futures)
+        futures = [self._client.submit(_one_at_a_time, fn, *t, pure=False, retries=self.retries) for t in tasks]
+        try:
+            return self._client.gather(futures)
+        except KilledWorker as exc:
+            raise BipedgaError(f"Dask workers kept dying on one evaluation ({exc}); giving up "
+                               "(finished generations are saved; resume the run when the cause is fixed)") from None
+        except BaseException:
+            # The interrupted gather leaves waiting tasks on the client's event loop whose AllExit
+            # asyncio would log as "Task exception was never retrieved": expected, so not shown.
+            logging.getLogger("asyncio").setLevel(logging.CRITICAL)
+            self._client.cancel(futures)
+            raise
 
     def close(self) -> None:
         self._client.close()
