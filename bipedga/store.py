@@ -9,8 +9,14 @@ written to a temporary name and renamed, so a reader never sees half a champion.
 from __future__ import annotations
 
 import os
+import re
+import shutil
+import signal
+import threading
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Iterator
 
 import h5py
 import numpy as np
@@ -25,31 +31,88 @@ STOP_REASON_NAMES = ("completed", "fall", "twist", "airborne", "unstable")
 _COMPRESS = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
 
 
-def _open(path: Path, mode: str = "r", kind: str = "run file") -> h5py.File:
-    """Open a bipedga HDF5 file, or raise a one-line error naming the file and what is wrong."""
-    path = Path(path)
-    if mode == "r" and not path.exists():
-        raise BipedgaError(f"{path}: no such file")
-    if mode == "r" and path.is_dir():
-        raise BipedgaError(f"{path}: is a directory, expected a {kind}")
+#: What h5py raises when HDF5 fails underneath (a full disk shows up as either, depending on the call).
+_H5_ERRORS = (OSError, RuntimeError)
+
+
+def _reason(exc: BaseException) -> str:
+    """The operating system's reason inside an h5py error ('No space left on device'), else its first line."""
+    match = re.search(r"errno = (\d+)", str(exc))
+    code = int(match.group(1)) if match else getattr(exc, "errno", None)
+    if code:
+        return os.strerror(code)
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+
+
+def _locked(exc: BaseException) -> bool:
+    return "unable to lock file" in str(exc)
+
+
+@contextmanager
+def _uninterrupted() -> Iterator[None]:
+    """Hold back Ctrl-C until the write inside is whole, then deliver it.
+
+    A KeyboardInterrupt raised in the middle of h5py calls would leave a generation half
+    written in memory and flush it at close. Only the main thread may set signal handlers.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(frame))
     try:
-        f = h5py.File(path, mode)
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if caught:
+            if callable(previous):
+                previous(signal.SIGINT, caught[0])
+            elif previous == signal.SIG_DFL:
+                signal.raise_signal(signal.SIGINT)
+
+
+def _open(path: Path, kind: str | None, mode: str = "r") -> h5py.File:
+    """Open a bipedga file of `kind` ('champion', 'evolution'; None: either), or raise a one-line error naming it
+    and the problem.
+
+    Reading a file that a running `bipedga evolve` holds open (HDF5 locks it) is allowed: the
+    writer flushes whole generations only, and readers look at complete ones only.
+    """
+    path = Path(path)
+    noun = f"{kind} file" if kind else "bipedga file"
+    a_noun = f"{'an' if noun[0] in 'aeiou' else 'a'} {noun}"
+    if not path.exists():
+        raise BipedgaError(f"{path}: no such file")
+    if path.is_dir():
+        raise BipedgaError(f"{path}: is a directory, expected {a_noun}")
+    try:
+        try:
+            f = h5py.File(path, mode)
+        except OSError as exc:
+            if not _locked(exc):
+                raise
+            if mode != "r":
+                raise BipedgaError(f"{path}: in use by another process (is a bipedga evolve still running on it?)") from None
+            f = h5py.File(path, mode, locking=False)
     except OSError as exc:
         text = str(exc).lower()
         if "truncated" in text or "eof" in text:
             raise BipedgaError(f"{path}: HDF5 file is truncated or damaged") from None
         if "signature" in text or "not an hdf5" in text or "unable to open" in text or "synchronously open" in text:
-            raise BipedgaError(f"{path}: not a readable HDF5 file ({kind} expected)") from None
-        raise BipedgaError(f"{path}: cannot open: {exc}") from None
-    if mode == "r":
+            raise BipedgaError(f"{path}: not a readable HDF5 file ({noun} expected)") from None
+        raise BipedgaError(f"{path}: cannot open: {_reason(exc)}") from None
+    try:
         fmt = f.attrs.get("format")
         if fmt != FORMAT:
-            f.close()
             raise BipedgaError(f"{path}: HDF5 file was not written by bipedga (no '{FORMAT}' format attribute)")
         version = int(f.attrs.get("format_version", -1))
         if version != FORMAT_VERSION:
-            f.close()
             raise BipedgaError(f"{path}: written in bipedga file format {version}; this bipedga reads format {FORMAT_VERSION}")
+        if kind is not None and f.attrs.get("kind") != kind:
+            raise BipedgaError(f"{path}: is a bipedga {f.attrs.get('kind')} file, not {a_noun}")
+    except BaseException:
+        f.close()
+        raise
     return f
 
 
@@ -90,11 +153,22 @@ class Champion:
     path: Path | None = None
 
 
-def write_champion(path: Path, champ: Champion) -> None:
-    """Write a champion file atomically (temporary file, then rename)."""
-    path = Path(path)
+def _replace_atomically(path: Path, write) -> None:
+    """Call write(tmp) and rename tmp over path, so a reader or a crash never sees half a file."""
     tmp = path.with_name(path.name + ".tmp")
     try:
+        with _uninterrupted():
+            write(tmp)
+            os.replace(tmp, path)
+    except _H5_ERRORS as exc:
+        tmp.unlink(missing_ok=True)
+        raise BipedgaError(f"{path}: cannot write champion file: {_reason(exc)}") from None
+
+
+def write_champion(path: Path, champ: Champion) -> None:
+    """Write a champion file atomically (temporary file, then rename)."""
+
+    def write(tmp: Path) -> None:
         with h5py.File(tmp, "w") as f:
             _stamp(f, "champion")
             for key in ("spec_text", "controller", "seed", "replicate", "generation", "fitness", "steps", "stop_reason"):
@@ -103,25 +177,27 @@ def write_champion(path: Path, champ: Champion) -> None:
             f.create_dataset("genome", data=np.asarray(champ.genome, dtype=float))
             if champ.trajectory is not None:
                 _write_trajectory(f.create_group("trajectory"), champ.trajectory)
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise BipedgaError(f"{path}: cannot write champion file: {exc.strerror or exc}") from None
+
+    _replace_atomically(Path(path), write)
+
+
+def copy_champion(source: Path, path: Path) -> None:
+    """Copy a champion file (a replicate's best.h5 to the run's) atomically."""
+    read_champion(source, with_trajectory=False)  # refuse to spread a damaged file
+    _replace_atomically(Path(path), lambda tmp: shutil.copyfile(source, tmp))
 
 
 def read_champion(path: Path, with_trajectory: bool = True) -> Champion:
     """Read a champion file (best.h5, or a replay's trajectory file)."""
     path = Path(path)
-    with _open(path, kind="champion file") as f:
-        if f.attrs.get("kind") != "champion":
-            raise BipedgaError(f"{path}: is a bipedga {f.attrs.get('kind')} file, not a champion file")
+    with _open(path, "champion") as f:
         try:
             a = f.attrs
             traj = _read_trajectory(f["trajectory"]) if with_trajectory and "trajectory" in f else None
             return Champion(str(a["spec"]), str(a["controller"]), int(a["seed"]), int(a["replicate"]),
                             int(a["generation"]), float(a["fitness"]), int(a["steps"]), int(a["stop_reason"]),
                             f["genome"][()], traj, path)
-        except (KeyError, OSError) as exc:
+        except (KeyError, *_H5_ERRORS) as exc:
             raise BipedgaError(f"{path}: champion file is incomplete or damaged ({exc})") from None
 
 
@@ -145,7 +221,15 @@ class Evolution:
 
 
 class EvolutionWriter:
-    """Appends generations to one replicate's evolution file."""
+    """Appends generations to one replicate's evolution file.
+
+    Each generation is flushed before `generations_complete` counts it, and that count is
+    flushed by itself, so a process killed at any moment leaves a file whose counted
+    generations are all on disk. Ctrl-C is held back while a write is in progress.
+    """
+
+    _GENERATION_DATA = ("fitness", "genomes", "steps", "stop_reason")
+    _CHAMPION_DATA = ("fitness", "genome")
 
     def __init__(self, path: Path, f: h5py.File) -> None:
         self.path = path
@@ -153,46 +237,70 @@ class EvolutionWriter:
 
     @classmethod
     def create(cls, path: Path, attrs: dict, population: int, length: int) -> "EvolutionWriter":
+        """A new evolution file, built under a temporary name and renamed: it is either whole or absent."""
         path = Path(path)
+        tmp = path.with_name(path.name + ".tmp")
+        f = None
         try:
-            f = h5py.File(path, "w")
-        except OSError as exc:
-            raise BipedgaError(f"{path}: cannot create evolution file: {exc}") from None
-        _stamp(f, "evolution")
-        for k, v in attrs.items():
-            f.attrs[k] = v
-        f.attrs["status"] = "running"
-        f.attrs["generations_complete"] = 0
-        g = f.create_group("generations")
-        g.create_dataset("fitness", (0, population), maxshape=(None, population), dtype="f8", chunks=(1, population))
-        g.create_dataset("genomes", (0, population, length), maxshape=(None, population, length), dtype="f8",
-                         chunks=(1, population, length), **_COMPRESS)
-        g.create_dataset("steps", (0, population), maxshape=(None, population), dtype="i4", chunks=(1, population))
-        sr = g.create_dataset("stop_reason", (0, population), maxshape=(None, population), dtype="i1", chunks=(1, population))
-        sr.attrs["names"] = list(STOP_REASON_NAMES)
-        c = f.create_group("champions")
-        c.create_dataset("fitness", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
-        c.create_dataset("genome", (0, length), maxshape=(None, length), dtype="f8", chunks=(16, length))
-        c.create_group("trajectories")
-        f.flush()
+            with _uninterrupted():
+                f = h5py.File(tmp, "w")
+                _stamp(f, "evolution")
+                for k, v in attrs.items():
+                    f.attrs[k] = v
+                f.attrs["status"] = "running"
+                f.attrs["generations_complete"] = 0
+                g = f.create_group("generations")
+                g.create_dataset("fitness", (0, population), maxshape=(None, population), dtype="f8", chunks=(1, population))
+                g.create_dataset("genomes", (0, population, length), maxshape=(None, population, length), dtype="f8",
+                                 chunks=(1, population, length), **_COMPRESS)
+                g.create_dataset("steps", (0, population), maxshape=(None, population), dtype="i4", chunks=(1, population))
+                sr = g.create_dataset("stop_reason", (0, population), maxshape=(None, population), dtype="i1",
+                                      chunks=(1, population))
+                sr.attrs["names"] = list(STOP_REASON_NAMES)
+                c = f.create_group("champions")
+                c.create_dataset("fitness", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
+                c.create_dataset("genome", (0, length), maxshape=(None, length), dtype="f8", chunks=(16, length))
+                c.create_group("trajectories")
+                f.flush()
+                os.replace(tmp, path)  # the open file follows its inode
+        except _H5_ERRORS as exc:
+            _close_quietly(f)
+            tmp.unlink(missing_ok=True)
+            raise BipedgaError(f"{path}: cannot create evolution file: {_reason(exc)}") from None
         return cls(path, f)
 
     @classmethod
     def reopen(cls, path: Path) -> "EvolutionWriter":
         """Open an existing file to continue it, dropping any partly written generation."""
-        _open(path, kind="evolution file").close()
-        f = h5py.File(path, "a")
-        done = int(f.attrs["generations_complete"])
-        for name in ("fitness", "genomes", "steps", "stop_reason"):
-            f["generations"][name].resize(done, axis=0)
-        for name in ("fitness", "genome"):
-            f["champions"][name].resize(done, axis=0)
-        for key in list(f["champions/trajectories"].keys()):
-            if int(key) >= done:
-                del f["champions/trajectories"][key]
-        f.attrs["status"] = "running"
-        f.flush()
-        return cls(Path(path), f)
+        path = Path(path)
+        f = _open(path, "evolution", mode="a")
+        try:
+            with _uninterrupted():
+                done = int(f.attrs["generations_complete"])
+                datasets = ([f["generations"][n] for n in cls._GENERATION_DATA]
+                            + [f["champions"][n] for n in cls._CHAMPION_DATA])
+                for d in datasets:
+                    if d.shape[0] < done:
+                        raise BipedgaError(f"{path}: evolution file is damaged: {done} generations are marked complete "
+                                           f"but {d.name} holds {d.shape[0]}")
+                for d in datasets:
+                    d.resize(done, axis=0)
+                trajectories = f["champions/trajectories"]
+                for key in list(trajectories.keys()):
+                    if int(key) >= done:
+                        del trajectories[key]
+                f.attrs.modify("status", "running")
+                f.flush()
+        except BipedgaError:
+            _close_quietly(f)
+            raise
+        except (KeyError, ValueError) as exc:
+            _close_quietly(f)
+            raise BipedgaError(f"{path}: evolution file is incomplete or damaged ({exc})") from None
+        except _H5_ERRORS as exc:
+            _close_quietly(f)
+            raise BipedgaError(f"{path}: cannot continue the evolution file: {_reason(exc)}") from None
+        return cls(path, f)
 
     @property
     def generations_complete(self) -> int:
@@ -204,50 +312,83 @@ class EvolutionWriter:
 
     def append(self, generation: int, genomes: np.ndarray, fitness: np.ndarray, steps: np.ndarray,
                stop_reason: np.ndarray, champion: int, trajectory: dict[str, np.ndarray] | None) -> None:
-        """Write one whole generation, then mark it complete and flush."""
+        """Write one whole generation and flush it; only then mark it complete, and flush that."""
         if generation != self.generations_complete:
             raise ValueError(f"generation {generation} written out of order (have {self.generations_complete})")
         g, c = self.f["generations"], self.f["champions"]
-        for name, values in (("fitness", fitness), ("genomes", genomes), ("steps", steps), ("stop_reason", stop_reason)):
-            g[name].resize(generation + 1, axis=0)
-            g[name][generation] = values
-        for name, values in (("fitness", fitness[champion]), ("genome", genomes[champion])):
-            c[name].resize(generation + 1, axis=0)
-            c[name][generation] = values
-        if trajectory is not None:
-            _write_trajectory(c["trajectories"].create_group(f"{generation:04d}"), trajectory)
-        self.f.attrs["generations_complete"] = generation + 1
-        self.f.flush()
+        try:
+            with _uninterrupted():
+                for name, values in zip(self._GENERATION_DATA, (fitness, genomes, steps, stop_reason)):
+                    g[name].resize(generation + 1, axis=0)
+                    g[name][generation] = values
+                for name, values in zip(self._CHAMPION_DATA, (fitness[champion], genomes[champion])):
+                    c[name].resize(generation + 1, axis=0)
+                    c[name][generation] = values
+                if trajectory is not None:
+                    _write_trajectory(c["trajectories"].create_group(f"{generation:04d}"), trajectory)
+                self.f.flush()
+                # Rewritten in place (one small write), unlike attrs[...] = which makes a new attribute.
+                self.f.attrs.modify("generations_complete", generation + 1)
+                self.f.flush()
+        except _H5_ERRORS as exc:
+            raise BipedgaError(f"{self.path}: cannot write generation {generation}: {_reason(exc)}") from None
 
     def set_status(self, status: str) -> None:
-        self.f.attrs["status"] = status
-        self.f.flush()
+        try:
+            with _uninterrupted():
+                self.f.attrs.modify("status", status)
+                self.f.flush()
+        except _H5_ERRORS as exc:
+            raise BipedgaError(f"{self.path}: cannot write the run status: {_reason(exc)}") from None
+
+    def abandon(self, status: str) -> None:
+        """Record why the run stopped, if the file can still be written, and close it; never raises,
+        because the error that stopped the run is the one to report."""
+        try:
+            self.set_status(status)
+        except BipedgaError:
+            pass
+        _close_quietly(self.f)
 
     def close(self) -> None:
         if self.f.id.valid:
-            self.f.close()
+            try:
+                self.f.close()
+            except _H5_ERRORS as exc:
+                raise BipedgaError(f"{self.path}: cannot close the evolution file: {_reason(exc)}") from None
+
+
+def _close_quietly(f: h5py.File | None) -> None:
+    if f is not None and f.id.valid:
+        try:
+            f.close()
+        except _H5_ERRORS:
+            pass
 
 
 def read_evolution(path: Path) -> Evolution:
     """Read one replicate's evolution file (only its complete generations)."""
     path = Path(path)
-    with _open(path, kind="evolution file") as f:
-        if f.attrs.get("kind") != "evolution":
-            raise BipedgaError(f"{path}: is a bipedga {f.attrs.get('kind')} file, not an evolution file")
+    with _open(path, "evolution") as f:
         try:
             n = int(f.attrs["generations_complete"])
             g, c = f["generations"], f["champions"]
+            if min(g["fitness"].shape[0], g["genomes"].shape[0], c["genome"].shape[0]) < n:
+                raise BipedgaError(f"{path}: evolution file is damaged: {n} generations are marked complete but fewer are stored")
             return Evolution(path, {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items()},
                              g["fitness"][:n], g["genomes"][:n], g["steps"][:n], g["stop_reason"][:n],
                              c["fitness"][:n], c["genome"][:n], sorted(int(k) for k in c["trajectories"].keys() if int(k) < n))
-        except (KeyError, OSError) as exc:
+        except (KeyError, ValueError, *_H5_ERRORS) as exc:
             raise BipedgaError(f"{path}: evolution file is incomplete or damaged ({exc})") from None
 
 
 def read_trajectory(path: Path, generation: int) -> dict[str, np.ndarray]:
-    """The stored trajectory of one generation's champion."""
-    with _open(Path(path), kind="evolution file") as f:
+    """The stored trajectory of one generation's champion (from an evolution file)."""
+    with _open(Path(path), None) as f:
         key = f"champions/trajectories/{generation:04d}"
         if key not in f:
             raise BipedgaError(f"{path}: no trajectory stored for generation {generation}")
-        return _read_trajectory(f[key])
+        try:
+            return _read_trajectory(f[key])
+        except _H5_ERRORS as exc:
+            raise BipedgaError(f"{path}: trajectory of generation {generation} is damaged ({_reason(exc)})") from None
