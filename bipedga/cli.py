@@ -74,17 +74,14 @@ def evolve(
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing run directory."),
     resume: bool = typer.Option(False, "--resume", help="Continue the unfinished replicates in --out."),
 ) -> None:
-    """Evolve controllers as the spec says; every generation goes to RUN_DIR as HDF5."""
-    from bipedga.spec import load_spec
+    """Evolve controllers as the spec says; every generation goes to RUN_DIR as HDF5.
 
+    With --resume, SPEC and the options must match the run's spec.yaml (only where evaluations
+    run may change); the first difference is named.
+    """
     spec = _spec_with(spec_path, seed=seed, replicates=replicates, workers=workers, generations=generations,
-                      executor=executor, scheduler=scheduler)
-    run_dir = out or Path("runs") / spec.name
-    if resume and (run_dir / "spec.yaml").is_file() and not any(v is not None for v in (seed, replicates, generations)):
-        # The run's own spec is authoritative; only where evaluations run may change.
-        stored = load_spec(run_dir / "spec.yaml")
-        spec = stored.with_overrides(run={k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None})
-    _run_evolution(spec, run_dir, overwrite=overwrite, resume=resume)
+                      executor=executor or ("dask" if scheduler else None), scheduler=scheduler)
+    _run_evolution(spec, out or Path("runs") / spec.name, overwrite=overwrite, resume=resume)
 
 
 @app.command()
@@ -100,6 +97,7 @@ def resume(
     if not (run_dir / "spec.yaml").is_file():
         _fail(f"{run_dir}: no run to resume (spec.yaml missing)")
     spec = load_spec(run_dir / "spec.yaml")
+    executor = executor or ("dask" if scheduler else None)
     over = {k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None}
     if over:
         spec = spec.with_overrides(run=over)
@@ -110,8 +108,13 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     from bipedga.evolve import GenerationStatus, evolve as run_evolve, prepare_run_dir
     from bipedga.executor import make_executor
 
-    prepare_run_dir(run_dir, spec, overwrite=overwrite, resume=resume)
+    # The executor first: a Dask scheduler that cannot be reached leaves no run directory behind.
     executor = make_executor(spec.run)
+    try:
+        prepare_run_dir(run_dir, spec, overwrite=overwrite, resume=resume)
+    except BaseException:
+        executor.close()
+        raise
     console.print(f"[bold]bipedga {__version__}[/] evolving [cyan]{spec.name}[/] ({spec.controller.value}) "
                   f"into {run_dir} on a {executor.description}", highlight=False)
     total = spec.run.replicates * spec.ga.generations

@@ -17,7 +17,7 @@ from bipedga import controller as ctl
 from bipedga import episode, ga, store
 from bipedga.errors import BipedgaError
 from bipedga.executor import Executor
-from bipedga.spec import Spec, dump_spec, load_spec
+from bipedga.spec import Spec, dump_spec, load_spec, spec_from_text
 
 
 @dataclass
@@ -70,20 +70,71 @@ def _champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarr
                           result.fitness, result.steps, result.stop_reason, genome, result.trajectory)
 
 
+#: Run settings that say how and where evaluations run; results never depend on them, so a
+#: resumed run may change them.
+EXECUTION_FIELDS = frozenset({"run.workers", "run.executor", "run.scheduler", "run.chunk_size", "run.recycle_after"})
+
+
+def _flat(spec: Spec) -> dict[str, object]:
+    out: dict[str, object] = {}
+    for key, value in spec.model_dump(mode="json").items():
+        if isinstance(value, dict):
+            out.update({f"{key}.{k}": v for k, v in value.items()})
+        else:
+            out[key] = value
+    return out
+
+
+def spec_difference(old: Spec, new: Spec, ignore: frozenset[str] = EXECUTION_FIELDS) -> str | None:
+    """The first setting that differs between two specs ('ga.population was 200, now 100'), or None."""
+    a, b = _flat(old), _flat(new)
+    for key in a:
+        if key not in ignore and a[key] != b[key]:
+            return f"{key} was {a[key]!r}, now {b[key]!r}"
+    return None
+
+
+def _check_stored_spec(path: Path, attrs: dict, spec: Spec) -> None:
+    """Refuse to continue a replicate evolved under other settings, naming the first that changed."""
+    stored_hash = str(attrs.get("spec_hash", ""))
+    if stored_hash == spec.science_hash():
+        return
+    diff = None
+    if "spec" in attrs:
+        stored = spec_from_text(str(attrs["spec"]), source=str(path))
+        diff = spec_difference(stored, spec, ignore=EXECUTION_FIELDS | {"name", "run.replicates"})
+    raise BipedgaError(f"{path}: this replicate was evolved with a different spec ({diff or f'hash {stored_hash}, now {spec.science_hash()}'}); "
+                       "resume with the run's own spec.yaml")
+
+
+def _summary(rep_dir: Path, replicate: int, generations: int, best_fitness: float) -> ReplicateSummary:
+    best_generation = store.read_champion(rep_dir / "best.h5", with_trajectory=False).generation
+    return ReplicateSummary(replicate, generations, best_fitness, int(best_generation), "complete")
+
+
 def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                   progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False) -> ReplicateSummary:
-    """Evolve one replicate to spec.ga.generations, continuing a stored one when `resume`."""
-    rep_dir.mkdir(parents=True, exist_ok=True)
+    """Evolve one replicate to spec.ga.generations, continuing a stored one when `resume`.
+
+    A resumed replicate ends bit for bit as an uninterrupted one would: generation g draws only
+    from generation_rng(seed, replicate, g), and its input is generation g-1's genomes and
+    fitness, which the file holds.
+    """
+    try:
+        rep_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise BipedgaError(f"{rep_dir}: cannot create the replicate directory: {exc.strerror or exc}") from None
     path = rep_dir / "evolution.h5"
     length = ctl.architecture(spec.controller).genome_length
     gas = spec.ga
+    mode = spec.record.champion_trajectories
     if resume and path.exists():
         writer = store.EvolutionWriter.reopen(path)
-        stored_hash = str(writer.f.attrs.get("spec_hash", ""))
-        if stored_hash != spec.science_hash():
+        try:
+            _check_stored_spec(path, dict(writer.f.attrs), spec)
+        except BaseException:
             writer.close()
-            raise BipedgaError(f"{path}: stored run used a different spec (hash {stored_hash}, now {spec.science_hash()}); "
-                               "resume with the run's own spec.yaml")
+            raise
     else:
         attrs = {"spec": dump_spec(spec), "spec_hash": spec.science_hash(), "seed": spec.run.seed,
                  "replicate": replicate, "controller": spec.controller.value}
@@ -95,7 +146,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             champ_genome = genomes[ga.rank(fitness)[0]].copy()
         else:
             genomes = fitness = steps = reasons = champ_genome = None
-        best_traj: dict | None = None
+        best_traj: dict | None = None  # the current champion's trajectory, once recorded
         for g in range(start, gas.generations):
             t0 = time.perf_counter()
             rng = ga.generation_rng(spec.run.seed, replicate, g)
@@ -114,84 +165,75 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                 n_eval = off.n_new
             champ = int(ga.rank(fitness)[0])
             changed = champ_genome is None or not np.array_equal(genomes[champ], champ_genome)
-            traj = None
-            if changed or (spec.record.champion_trajectories == "all" and best_traj is None):
+            # A resumed run has not recorded its current champion yet; "all" needs its trajectory,
+            # but best.h5 already holds that champion, found in an earlier generation.
+            if changed or (mode == "all" and best_traj is None):
                 result = _record(spec, genomes[champ], float(fitness[champ]), executor)
                 best_traj = result.trajectory
-                store.write_champion(rep_dir / "best.h5", _champion_file(spec, replicate, g, genomes[champ], result))
-            mode = spec.record.champion_trajectories
-            if mode == "all" or (mode == "changed" and changed):
-                traj = best_traj
+                if changed:
+                    store.write_champion(rep_dir / "best.h5", _champion_file(spec, replicate, g, genomes[champ], result))
+            traj = best_traj if mode == "all" or (mode == "changed" and changed) else None
             champ_genome = genomes[champ].copy()
             writer.append(g, genomes, fitness, steps, reasons, champ, traj)
             if progress is not None:
                 progress(GenerationStatus(replicate, spec.run.replicates, g, gas.generations, float(fitness[champ]),
                                           float(np.mean(fitness)), n_eval, time.perf_counter() - t0))
         writer.set_status("complete")
-        champ = int(ga.rank(fitness)[0])
-        return ReplicateSummary(replicate, gas.generations, float(fitness[champ]),
-                                int(store.read_champion(rep_dir / "best.h5", with_trajectory=False).generation), "complete")
     except KeyboardInterrupt:
-        writer.set_status("interrupted")
+        writer.abandon("interrupted")
         raise
     except BaseException:
-        writer.set_status("failed")
+        writer.abandon("failed")
         raise
-    finally:
-        writer.close()
+    writer.close()
+    return _summary(rep_dir, replicate, gas.generations, float(fitness[int(ga.rank(fitness)[0])]))
 
 
 def prepare_run_dir(run_dir: Path, spec: Spec, overwrite: bool = False, resume: bool = False) -> None:
-    """Create the run directory and its spec.yaml, refusing to clobber an existing run."""
+    """Create the run directory and its spec.yaml, refusing to clobber an existing run or to resume a changed one."""
     run_dir = Path(run_dir)
+    if resume and overwrite:
+        raise BipedgaError("--resume continues a run and --overwrite replaces it: choose one")
+    if run_dir.exists() and not run_dir.is_dir():
+        raise BipedgaError(f"{run_dir}: exists and is not a directory")
     if resume:
         if not (run_dir / "spec.yaml").is_file():
             raise BipedgaError(f"{run_dir}: no run to resume (spec.yaml missing)")
-        stored = load_spec(run_dir / "spec.yaml")
-        if stored.science_hash() != spec.science_hash():
-            diff = _first_difference(stored, spec)
-            raise BipedgaError(f"{run_dir}: cannot resume with a changed spec ({diff}); use the run's own spec.yaml")
+        diff = spec_difference(load_spec(run_dir / "spec.yaml"), spec)
+        if diff:
+            raise BipedgaError(f"{run_dir}: cannot resume with a changed spec ({diff}); "
+                               "resume with the run's own spec.yaml (bipedga resume RUN_DIR), or start a new run")
         return
-    if run_dir.exists() and any(run_dir.iterdir()):
-        if not overwrite:
-            raise BipedgaError(f"{run_dir}: run directory exists; pass --overwrite to replace it or --resume to continue it")
-        shutil.rmtree(run_dir)
     try:
+        if run_dir.exists() and any(run_dir.iterdir()):
+            if not overwrite:
+                raise BipedgaError(f"{run_dir}: run directory exists; pass --overwrite to replace it or --resume to continue it")
+            if not (run_dir / "spec.yaml").is_file():
+                raise BipedgaError(f"{run_dir}: not a bipedga run directory (no spec.yaml); --overwrite deletes only runs")
+            shutil.rmtree(run_dir)
         run_dir.mkdir(parents=True, exist_ok=True)
         (run_dir / "spec.yaml").write_text(dump_spec(spec))
     except OSError as exc:
         raise BipedgaError(f"{run_dir}: cannot write the run directory: {exc.strerror or exc}") from None
 
 
-def _first_difference(a: Spec, b: Spec) -> str:
-    da, db = a.model_dump(mode="json"), b.model_dump(mode="json")
-    for section in da:
-        if section in ("run", "name"):
-            continue
-        if isinstance(da[section], dict):
-            for k in da[section]:
-                if da[section][k] != db[section][k]:
-                    return f"{section}.{k} was {da[section][k]!r}, now {db[section][k]!r}"
-        elif da[section] != db[section]:
-            return f"{section} was {da[section]!r}, now {db[section]!r}"
-    return f"run.seed was {a.run.seed}, now {b.run.seed}"
-
-
 def evolve(spec: Spec, run_dir: Path, executor: Executor,
            progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False) -> list[ReplicateSummary]:
-    """Run every replicate into run_dir (prepared by `prepare_run_dir`) and write the overall best.h5."""
+    """Run every replicate into run_dir (prepared by `prepare_run_dir`) and write the overall best.h5.
+
+    With `resume`, complete replicates are kept and the others continue from their last complete generation.
+    """
     run_dir = Path(run_dir)
     summaries = []
     for r in range(spec.run.replicates):
         rep = replicate_dir(run_dir, r)
         if resume and (rep / "evolution.h5").exists():
             done = store.read_evolution(rep / "evolution.h5")
-            if done.attrs.get("status") == "complete" and done.generations >= spec.ga.generations:
-                summaries.append(ReplicateSummary(r, done.generations, float(done.champion_fitness[-1]),
-                                                  int(np.argmax(done.champion_fitness == done.champion_fitness[-1])), "complete"))
+            if done.attrs.get("status") == "complete":
+                _check_stored_spec(done.path, done.attrs, spec)
+                summaries.append(_summary(rep, r, done.generations, float(done.champion_fitness[-1])))
                 continue
         summaries.append(run_replicate(spec, r, rep, executor, progress, resume=resume))
     best = max(summaries, key=lambda s: s.best_fitness)
-    shutil.copyfile(replicate_dir(run_dir, best.replicate) / "best.h5", run_dir / "best.h5.tmp")
-    (run_dir / "best.h5.tmp").replace(run_dir / "best.h5")
+    store.copy_champion(replicate_dir(run_dir, best.replicate) / "best.h5", run_dir / "best.h5")
     return summaries
