@@ -138,7 +138,7 @@ class RunSpec(_Section):
     workers: int = Field(2, ge=0, description="[U] Worker processes for evaluations; 0 evaluates in the main process.")
     executor: Literal["local", "dask"] = Field("local", description="[U] 'local': a pool of worker processes; 'dask': a dask.distributed cluster.")
     scheduler: str | None = Field(None, description="[U] Address of a Dask scheduler (tcp://HOST:PORT); null starts a local cluster with `workers` workers.")
-    chunk_size: int = Field(10, ge=1, description="[U] Genomes sent to a worker in one hand-off (results never depend on it).")
+    chunk_size: int = Field(2, ge=1, description="[U] Genomes sent to a worker in one hand-off; small, so that episodes of very different lengths (a fall at step 100, a walk of 2000) still balance over the workers. Results never depend on it.")
     recycle_after: int = Field(5000, ge=0, description="[U] Replace local workers after this many evaluations each, bounding any memory growth; 0 never.")
 
 
