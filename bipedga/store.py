@@ -8,15 +8,17 @@ written to a temporary name and renamed, so a reader never sees half a champion.
 
 from __future__ import annotations
 
+import io
 import os
 import re
+import resource
 import shutil
 import signal
 import threading
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 import h5py
 import numpy as np
@@ -153,38 +155,80 @@ class Champion:
     path: Path | None = None
 
 
-def _replace_atomically(path: Path, write) -> None:
-    """Call write(tmp) and rename tmp over path, so a reader or a crash never sees half a file."""
+#: Room required beyond a generation's raw size before it is written (HDF5's own bookkeeping
+#: for one generation is a few KiB).
+_SPACE_MARGIN = 64 * 1024
+
+
+def _check_space(path: Path, nbytes: int, what: str) -> None:
+    """Refuse a write that the disk, or the file-size limit (ulimit -f), cannot hold, before HDF5 starts it.
+
+    A write that fails inside HDF5 (2.0) cannot be recovered from: the library may even crash
+    the process. The generations already complete are safe either way (resume continues them).
+    """
+    need = nbytes + _SPACE_MARGIN
+    try:
+        free = shutil.disk_usage(path.parent).free
+        size = path.stat().st_size if path.exists() else 0
+    except OSError:
+        return
+    if free < need:
+        raise BipedgaError(f"{path}: cannot write {what}: No space left on device "
+                           f"({free // 1024} KiB free, about {need // 1024} KiB needed)")
+    limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    if limit != resource.RLIM_INFINITY and size + need > limit:
+        raise BipedgaError(f"{path}: cannot write {what}: File too large (the file-size limit, ulimit -f, is "
+                           f"{limit // 1024} KiB; the file would need about {(size + need) // 1024} KiB)")
+
+
+def _image(build: Callable[[h5py.File], None]) -> bytes:
+    """The bytes of an HDF5 file built in memory by build(f).
+
+    New files are written to disk by plain file I/O, not by HDF5: a full disk is then an
+    ordinary OSError, never an HDF5 library left holding a half-flushed file.
+    """
+    buffer = io.BytesIO()
+    with h5py.File(buffer, "w") as f:
+        build(f)
+    return buffer.getvalue()
+
+
+def _write_atomically(path: Path, data: bytes, what: str) -> None:
+    """Write data to a temporary name and rename it over path: a reader or a crash never sees half a file."""
     tmp = path.with_name(path.name + ".tmp")
     try:
         with _uninterrupted():
-            write(tmp)
+            with open(tmp, "wb") as fh:
+                fh.write(data)
             os.replace(tmp, path)
-    except _H5_ERRORS as exc:
+    except OSError as exc:
         tmp.unlink(missing_ok=True)
-        raise BipedgaError(f"{path}: cannot write champion file: {_reason(exc)}") from None
+        raise BipedgaError(f"{path}: cannot write {what}: {exc.strerror or exc}") from None
 
 
 def write_champion(path: Path, champ: Champion) -> None:
-    """Write a champion file atomically (temporary file, then rename)."""
+    """Write a champion file atomically."""
 
-    def write(tmp: Path) -> None:
-        with h5py.File(tmp, "w") as f:
-            _stamp(f, "champion")
-            for key in ("spec_text", "controller", "seed", "replicate", "generation", "fitness", "steps", "stop_reason"):
-                f.attrs["spec" if key == "spec_text" else key] = getattr(champ, key)
-            f.attrs["stop_reason_name"] = STOP_REASON_NAMES[champ.stop_reason]
-            f.create_dataset("genome", data=np.asarray(champ.genome, dtype=float))
-            if champ.trajectory is not None:
-                _write_trajectory(f.create_group("trajectory"), champ.trajectory)
+    def build(f: h5py.File) -> None:
+        _stamp(f, "champion")
+        for key in ("spec_text", "controller", "seed", "replicate", "generation", "fitness", "steps", "stop_reason"):
+            f.attrs["spec" if key == "spec_text" else key] = getattr(champ, key)
+        f.attrs["stop_reason_name"] = STOP_REASON_NAMES[champ.stop_reason]
+        f.create_dataset("genome", data=np.asarray(champ.genome, dtype=float))
+        if champ.trajectory is not None:
+            _write_trajectory(f.create_group("trajectory"), champ.trajectory)
 
-    _replace_atomically(Path(path), write)
+    _write_atomically(Path(path), _image(build), "champion file")
 
 
 def copy_champion(source: Path, path: Path) -> None:
     """Copy a champion file (a replicate's best.h5 to the run's) atomically."""
     read_champion(source, with_trajectory=False)  # refuse to spread a damaged file
-    _replace_atomically(Path(path), lambda tmp: shutil.copyfile(source, tmp))
+    try:
+        data = Path(source).read_bytes()
+    except OSError as exc:
+        raise BipedgaError(f"{source}: cannot read: {exc.strerror or exc}") from None
+    _write_atomically(Path(path), data, "champion file")
 
 
 def read_champion(path: Path, with_trajectory: bool = True) -> Champion:
@@ -237,37 +281,30 @@ class EvolutionWriter:
 
     @classmethod
     def create(cls, path: Path, attrs: dict, population: int, length: int) -> "EvolutionWriter":
-        """A new evolution file, built under a temporary name and renamed: it is either whole or absent."""
+        """A new evolution file, written whole under a temporary name and renamed: it is either complete or absent."""
         path = Path(path)
-        tmp = path.with_name(path.name + ".tmp")
-        f = None
-        try:
-            with _uninterrupted():
-                f = h5py.File(tmp, "w")
-                _stamp(f, "evolution")
-                for k, v in attrs.items():
-                    f.attrs[k] = v
-                f.attrs["status"] = "running"
-                f.attrs["generations_complete"] = 0
-                g = f.create_group("generations")
-                g.create_dataset("fitness", (0, population), maxshape=(None, population), dtype="f8", chunks=(1, population))
-                g.create_dataset("genomes", (0, population, length), maxshape=(None, population, length), dtype="f8",
-                                 chunks=(1, population, length), **_COMPRESS)
-                g.create_dataset("steps", (0, population), maxshape=(None, population), dtype="i4", chunks=(1, population))
-                sr = g.create_dataset("stop_reason", (0, population), maxshape=(None, population), dtype="i1",
-                                      chunks=(1, population))
-                sr.attrs["names"] = list(STOP_REASON_NAMES)
-                c = f.create_group("champions")
-                c.create_dataset("fitness", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
-                c.create_dataset("genome", (0, length), maxshape=(None, length), dtype="f8", chunks=(16, length))
-                c.create_group("trajectories")
-                f.flush()
-                os.replace(tmp, path)  # the open file follows its inode
-        except _H5_ERRORS as exc:
-            _close_quietly(f)
-            tmp.unlink(missing_ok=True)
-            raise BipedgaError(f"{path}: cannot create evolution file: {_reason(exc)}") from None
-        return cls(path, f)
+
+        def build(f: h5py.File) -> None:
+            _stamp(f, "evolution")
+            for k, v in attrs.items():
+                f.attrs[k] = v
+            f.attrs["status"] = "running"
+            f.attrs["generations_complete"] = 0
+            g = f.create_group("generations")
+            g.create_dataset("fitness", (0, population), maxshape=(None, population), dtype="f8", chunks=(1, population))
+            g.create_dataset("genomes", (0, population, length), maxshape=(None, population, length), dtype="f8",
+                             chunks=(1, population, length), **_COMPRESS)
+            g.create_dataset("steps", (0, population), maxshape=(None, population), dtype="i4", chunks=(1, population))
+            sr = g.create_dataset("stop_reason", (0, population), maxshape=(None, population), dtype="i1",
+                                  chunks=(1, population))
+            sr.attrs["names"] = list(STOP_REASON_NAMES)
+            c = f.create_group("champions")
+            c.create_dataset("fitness", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
+            c.create_dataset("genome", (0, length), maxshape=(None, length), dtype="f8", chunks=(16, length))
+            c.create_group("trajectories")
+
+        _write_atomically(path, _image(build), "evolution file")
+        return cls(path, _open(path, "evolution", mode="a"))
 
     @classmethod
     def reopen(cls, path: Path) -> "EvolutionWriter":
@@ -315,6 +352,8 @@ class EvolutionWriter:
         """Write one whole generation and flush it; only then mark it complete, and flush that."""
         if generation != self.generations_complete:
             raise ValueError(f"generation {generation} written out of order (have {self.generations_complete})")
+        arrays = [genomes, fitness, steps, stop_reason, genomes[champion], *(trajectory or {}).values()]
+        _check_space(self.path, sum(np.asarray(a).nbytes for a in arrays), f"generation {generation}")
         g, c = self.f["generations"], self.f["champions"]
         try:
             with _uninterrupted():
