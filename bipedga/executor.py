@@ -10,13 +10,16 @@ from __future__ import annotations
 import logging
 import math
 import multiprocessing as mp
+import multiprocessing.connection
+import os
 import signal
 import threading
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from multiprocessing import resource_tracker
 from contextlib import contextmanager
-from typing import Any, Callable, Iterator, Protocol, Sequence
+from multiprocessing import resource_tracker
+from typing import Any, Protocol
 
 from bipedga.errors import BipedgaError
 from bipedga.spec import RunSpec
@@ -68,6 +71,19 @@ class _WorkerProcess(mp.context.SpawnProcess):
             return mp.context.SpawnProcess._Popen(process_obj)
 
 
+def _exit_with_parent() -> None:
+    """Pool initializer: end this worker when the main process dies. A main process killed with
+    SIGKILL cannot stop its workers, and they would wait forever on a queue whose write end
+    they hold themselves."""
+    sentinel = mp.parent_process().sentinel
+
+    def watch() -> None:
+        mp.connection.wait([sentinel])
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 class _WorkerContext(mp.context.SpawnContext):
     # spawn, not fork: a forked child would inherit the parent's open HDF5 files and threads.
     Process = _WorkerProcess
@@ -106,7 +122,7 @@ class LocalExecutor:
             self._pool = None
             self.recycled += 1
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=_WorkerContext())
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=_WorkerContext(), initializer=_exit_with_parent)
             self._pool_tasks = 0
         return self._pool
 
@@ -177,7 +193,7 @@ class DaskExecutor:
         if scheduler:
             try:
                 self._client = Client(scheduler, timeout=timeout)
-            except Exception as exc:  # OSError, TimeoutError, ValueError for a malformed address, ...
+            except Exception as exc:  # noqa: BLE001 (OSError, TimeoutError, ValueError for a malformed address, ...)
                 raise BipedgaError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
             self.description = f"Dask cluster at {scheduler}"
         else:
@@ -188,7 +204,7 @@ class DaskExecutor:
                     self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                                                  dashboard_address=None, silence_logs=logging.ERROR)
                     self._client = Client(self._cluster)
-            except Exception as exc:
+            except Exception as exc:  # noqa: BLE001 (whatever stops a cluster starting is reported in one line)
                 raise BipedgaError(f"cannot start a local Dask cluster: {exc}") from None
             self.description = f"local Dask cluster of {n} worker{'s' if n != 1 else ''} on 127.0.0.1"
 
