@@ -212,6 +212,7 @@ def test_sigkill_at_any_moment_then_resume_gives_the_uninterrupted_run(tmp_path,
     # Killed in replicate 0, after 3 generations; the workers must not outlive their main process.
     proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir)
     wait_until(proc, lambda: generations_complete(rep0) >= 3, "3 generations of replicate 0")
+    assert store.read_evolution(rep0).generations >= 3  # readable while the run holds it open
     workers = workers_of(proc.pid)
     proc.send_signal(signal.SIGKILL)
     assert finish(proc).returncode == -signal.SIGKILL
@@ -352,10 +353,13 @@ def test_one_worker_two_recycled_workers_and_dask_give_identical_runs(tmp_path, 
     assert len(seen) > 2, f"workers were not recycled: {seen}"
     assert_identical_runs(reference, tmp_path / "recycled")
 
-    # An existing Dask cluster on loopback, as `dask scheduler` / `dask worker` would make on several machines.
+    # An existing Dask cluster on loopback, as `dask scheduler` / `dask worker` would make on several machines;
+    # one of its workers is killed partway (its nanny starts another, the scheduler reruns the lost tasks).
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as cluster:
-        res = run_cli(bipedga_exe, "evolve", spec_file, "--out", tmp_path / "dask", "--executor", "dask",
-                      "--scheduler", cluster.scheduler_address)
+        proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", tmp_path / "dask", "--scheduler", cluster.scheduler_address)
+        wait_until(proc, lambda: generations_complete(tmp_path / "dask" / "replicate-00" / "evolution.h5") >= 2, "2 generations")
+        workers_of(os.getpid())[0].kill()
+        res = finish(proc)
         assert res.returncode == 0, res.stderr
     assert f"Dask cluster at {cluster.scheduler_address}" in res.stdout
     assert_identical_runs(reference, tmp_path / "dask")
