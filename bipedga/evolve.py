@@ -210,6 +210,10 @@ def prepare_run_dir(run_dir: Path, spec: Spec, overwrite: bool = False, resume: 
                 raise BipedgaError(f"{run_dir}: run directory exists; pass --overwrite to replace it or --resume to continue it")
             if not (run_dir / "spec.yaml").is_file():
                 raise BipedgaError(f"{run_dir}: not a bipedga run directory (no spec.yaml); --overwrite deletes only runs")
+            for path in sorted(run_dir.glob("replicate-*/evolution.h5")):
+                if store.in_use(path):
+                    raise BipedgaError(f"{path}: in use by another process (is a bipedga evolve still running on it?); "
+                                       "not overwriting")
             shutil.rmtree(run_dir)
         run_dir.mkdir(parents=True, exist_ok=True)
         (run_dir / "spec.yaml").write_text(dump_spec(spec))

@@ -118,6 +118,19 @@ def _open(path: Path, kind: str | None, mode: str = "r") -> h5py.File:
     return f
 
 
+def in_use(path: Path) -> bool:
+    """Whether another process holds the file open for writing (HDF5's file lock): a running evolve.
+
+    Best effort: where file locking is off (HDF5_USE_FILE_LOCKING=FALSE, some network file
+    systems) it says False.
+    """
+    try:
+        h5py.File(path, "r").close()
+    except OSError as exc:
+        return _locked(exc)
+    return False
+
+
 def _stamp(f: h5py.File, kind: str) -> None:
     f.attrs["format"] = FORMAT
     f.attrs["format_version"] = FORMAT_VERSION

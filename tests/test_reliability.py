@@ -466,6 +466,20 @@ def test_existing_run_directory_is_left_alone(tmp_path, bipedga_exe, spec_file, 
     assert snapshot(reference) == before
 
 
+def test_a_running_run_is_neither_resumed_nor_overwritten(tmp_path, bipedga_exe, spec_file):
+    run_dir = tmp_path / "run"
+    rep0 = run_dir / "replicate-00" / "evolution.h5"
+    proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir)
+    try:
+        wait_until(proc, lambda: generations_complete(rep0) >= 1, "a generation")
+        for args in (["resume", run_dir], ["evolve", spec_file, "--out", run_dir, "--overwrite"]):
+            fails(run_cli(bipedga_exe, *args), rep0, "in use by another process")
+        assert proc.poll() is None and rep0.exists()
+    finally:
+        proc.kill()
+        finish(proc)
+
+
 def test_overwrite_deletes_only_run_directories(tmp_path, bipedga_exe, spec_file):
     folder = tmp_path / "photos"
     folder.mkdir()
