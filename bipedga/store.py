@@ -15,10 +15,10 @@ import resource
 import shutil
 import signal
 import threading
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterator
 
 import h5py
 import numpy as np
@@ -148,7 +148,7 @@ def _write_trajectory(group: h5py.Group, trajectory: dict[str, np.ndarray]) -> N
 
 
 def _read_trajectory(group: h5py.Group) -> dict[str, np.ndarray]:
-    return {name: group[name][()] for name in group.keys()}
+    return {name: group[name][()] for name in group}
 
 
 @dataclass
@@ -293,7 +293,7 @@ class EvolutionWriter:
         self.f = f
 
     @classmethod
-    def create(cls, path: Path, attrs: dict, population: int, length: int) -> "EvolutionWriter":
+    def create(cls, path: Path, attrs: dict, population: int, length: int) -> EvolutionWriter:
         """A new evolution file, written whole under a temporary name and renamed: it is either complete or absent."""
         path = Path(path)
 
@@ -320,7 +320,7 @@ class EvolutionWriter:
         return cls(path, _open(path, "evolution", mode="a"))
 
     @classmethod
-    def reopen(cls, path: Path) -> "EvolutionWriter":
+    def reopen(cls, path: Path) -> EvolutionWriter:
         """Open an existing file to continue it, dropping any partly written generation."""
         path = Path(path)
         f = _open(path, "evolution", mode="a")
@@ -429,7 +429,7 @@ def read_evolution(path: Path) -> Evolution:
                 raise BipedgaError(f"{path}: evolution file is damaged: {n} generations are marked complete but fewer are stored")
             return Evolution(path, {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items()},
                              g["fitness"][:n], g["genomes"][:n], g["steps"][:n], g["stop_reason"][:n],
-                             c["fitness"][:n], c["genome"][:n], sorted(int(k) for k in c["trajectories"].keys() if int(k) < n))
+                             c["fitness"][:n], c["genome"][:n], sorted(int(k) for k in c["trajectories"] if int(k) < n))
         except (KeyError, ValueError, *_H5_ERRORS) as exc:
             raise BipedgaError(f"{path}: evolution file is incomplete or damaged ({exc})") from None
 
