@@ -267,6 +267,19 @@ def test_ctrl_c_stops_cleanly_and_the_run_resumes(tmp_path, bipedga_exe, spec_fi
     assert_identical_runs(reference, run_dir)
 
 
+def test_ctrl_c_during_a_write_is_held_back_until_the_write_is_whole():
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal
+    done = []
+    try:
+        with pytest.raises(KeyboardInterrupt), store._uninterrupted():
+            signal.raise_signal(signal.SIGINT)
+            done.append("the whole generation")
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert done == ["the whole generation"]
+
+
 # -- worker faults ----------------------------------------------------------------------
 
 
