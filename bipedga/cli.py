@@ -90,8 +90,10 @@ def resume(
     workers: Optional[int] = typer.Option(None, "--workers", "-w", help="Worker processes."),
     executor: Optional[str] = typer.Option(None, "--executor", help="'local' or 'dask'."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address."),
+    generations: Optional[int] = typer.Option(None, "--generations",
+                                              help="Go on to this many generations (extends a finished run; same results as a longer run from the start)."),
 ) -> None:
-    """Continue every unfinished replicate of RUN_DIR from its last complete generation."""
+    """Continue every unfinished replicate of RUN_DIR from its last complete generation (or extend it)."""
     from bipedga.spec import load_spec
 
     if not (run_dir / "spec.yaml").is_file():
@@ -99,8 +101,8 @@ def resume(
     spec = load_spec(run_dir / "spec.yaml")
     executor = executor or ("dask" if scheduler else None)
     over = {k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None}
-    if over:
-        spec = spec.with_overrides(run=over)
+    if over or generations is not None:
+        spec = spec.with_overrides(run=over, ga={"generations": generations})
     _run_evolution(spec, run_dir, overwrite=False, resume=True)
 
 

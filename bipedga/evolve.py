@@ -73,6 +73,10 @@ def _champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarr
 #: Run settings that say how and where evaluations run; results never depend on them, so a
 #: resumed run may change them.
 EXECUTION_FIELDS = frozenset({"run.workers", "run.executor", "run.scheduler", "run.chunk_size", "run.recycle_after"})
+#: A resumed run may also go on for more generations: generation g depends only on generation g-1
+#: and on (seed, replicate, g), so a run extended from 40 to 100 generations is bit for bit a
+#: 100-generation run.
+EXTENSIBLE_FIELDS = frozenset({"ga.generations"})
 
 
 def _flat(spec: Spec) -> dict[str, object]:
@@ -102,7 +106,9 @@ def _check_stored_spec(path: Path, attrs: dict, spec: Spec) -> None:
     diff = None
     if "spec" in attrs:
         stored = spec_from_text(str(attrs["spec"]), source=str(path))
-        diff = spec_difference(stored, spec, ignore=EXECUTION_FIELDS | {"name", "run.replicates"})
+        diff = spec_difference(stored, spec, ignore=EXECUTION_FIELDS | EXTENSIBLE_FIELDS | {"name", "run.replicates"})
+        if diff is None:
+            return
     raise BipedgaError(f"{path}: this replicate was evolved with a different spec ({diff or f'hash {stored_hash}, now {spec.science_hash()}'}); "
                        "resume with the run's own spec.yaml")
 
@@ -132,6 +138,11 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
         writer = store.EvolutionWriter.reopen(path)
         try:
             _check_stored_spec(path, dict(writer.f.attrs), spec)
+            if writer.generations_complete > gas.generations:
+                raise BipedgaError(f"{path}: holds {writer.generations_complete} generations, more than the "
+                                   f"{gas.generations} asked for; a run can be extended, not shortened")
+            if str(writer.f.attrs.get("spec_hash", "")) != spec.science_hash():
+                writer.set_spec(dump_spec(spec), spec.science_hash())
         except BaseException:
             writer.close()
             raise
@@ -199,10 +210,19 @@ def prepare_run_dir(run_dir: Path, spec: Spec, overwrite: bool = False, resume: 
     if resume:
         if not (run_dir / "spec.yaml").is_file():
             raise BipedgaError(f"{run_dir}: no run to resume (spec.yaml missing)")
-        diff = spec_difference(load_spec(run_dir / "spec.yaml"), spec)
+        stored = load_spec(run_dir / "spec.yaml")
+        diff = spec_difference(stored, spec, ignore=EXECUTION_FIELDS | EXTENSIBLE_FIELDS)
         if diff:
             raise BipedgaError(f"{run_dir}: cannot resume with a changed spec ({diff}); "
                                "resume with the run's own spec.yaml (bipedga resume RUN_DIR), or start a new run")
+        if spec.ga.generations < stored.ga.generations:
+            raise BipedgaError(f"{run_dir}: ran for {stored.ga.generations} generations; a run can be extended "
+                               f"(--generations above {stored.ga.generations}), not shortened")
+        if spec.ga.generations > stored.ga.generations:
+            try:
+                (run_dir / "spec.yaml").write_text(dump_spec(spec))
+            except OSError as exc:
+                raise BipedgaError(f"{run_dir}: cannot write spec.yaml: {exc.strerror or exc}") from None
         return
     try:
         if run_dir.exists() and any(run_dir.iterdir()):
@@ -233,7 +253,7 @@ def evolve(spec: Spec, run_dir: Path, executor: Executor,
         rep = replicate_dir(run_dir, r)
         if resume and (rep / "evolution.h5").exists():
             done = store.read_evolution(rep / "evolution.h5")
-            if done.attrs.get("status") == "complete":
+            if done.attrs.get("status") == "complete" and done.generations >= spec.ga.generations:
                 _check_stored_spec(done.path, done.attrs, spec)
                 summaries.append(_summary(rep, r, done.generations, float(done.champion_fitness[-1])))
                 continue

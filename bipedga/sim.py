@@ -46,6 +46,9 @@ from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height
 from bipedga.spec import Spec
 
 
+URDF_FILES_KEPT = 64  # bodies whose URDF file a world keeps
+
+
 @dataclass(slots=True)
 class BodyState:
     """What the sensors and stop checks read after a step."""
@@ -65,20 +68,23 @@ class World:
         if self.client < 0:
             raise RuntimeError("could not connect to PyBullet")
         self._urdf_dir = tempfile.mkdtemp(prefix="bipedga-urdf-")
-        self._urdf_cache: dict[str, str] = {}
+        self._urdf_cache: dict[str, str] = {}  # URDF text -> its file, least recently used first
         self.robot = -1
         self.ground = -1
 
     # -- building -----------------------------------------------------------------
     def _urdf_file(self, urdf_text: str) -> str:
-        # PyBullet loads URDF from files only; identical bodies share one file per process.
-        path = self._urdf_cache.get(urdf_text)
+        # PyBullet loads URDF from files only. Recent bodies keep their file (an elite genome is
+        # evaluated again in a replay); older ones are dropped, because in evolution nearly
+        # every genome has a body of its own and an unbounded cache is only memory growth.
+        path = self._urdf_cache.pop(urdf_text, None)
         if path is None:
-            path = os.path.join(self._urdf_dir, f"biped-{len(self._urdf_cache)}.urdf")
+            if len(self._urdf_cache) >= URDF_FILES_KEPT:  # reuse the least recently used body's file
+                path = self._urdf_cache.pop(next(iter(self._urdf_cache)))
+            else:
+                path = os.path.join(self._urdf_dir, f"biped-{len(self._urdf_cache)}.urdf")
             Path(path).write_text(urdf_text)
-            if len(self._urdf_cache) > 4096:
-                self._urdf_cache.clear()
-            self._urdf_cache[urdf_text] = path
+        self._urdf_cache[urdf_text] = path  # most recently used last
         return path
 
     def build(self, spec: Spec, urdf_text: str, visual_ground: bool = False, slope: float = 0.0) -> None:

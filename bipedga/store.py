@@ -393,6 +393,16 @@ class EvolutionWriter:
         except _H5_ERRORS as exc:
             raise BipedgaError(f"{self.path}: cannot write the run status: {_reason(exc)}") from None
 
+    def set_spec(self, spec_text: str, spec_hash: str) -> None:
+        """Record the spec a continued run goes on under (a run extended to more generations)."""
+        try:
+            with _uninterrupted():
+                self.f.attrs["spec"] = spec_text
+                self.f.attrs["spec_hash"] = spec_hash
+                self.f.flush()
+        except _H5_ERRORS as exc:
+            raise BipedgaError(f"{self.path}: cannot write the run's spec: {_reason(exc)}") from None
+
     def abandon(self, status: str) -> None:
         """Record why the run stopped, if the file can still be written, and close it; never raises,
         because the error that stopped the run is the one to report."""

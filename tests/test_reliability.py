@@ -233,6 +233,20 @@ def test_sigkill_at_any_moment_then_resume_gives_the_uninterrupted_run(tmp_path,
     assert_identical_runs(reference, run_dir)
 
 
+def test_a_finished_run_extended_to_more_generations_equals_the_longer_run(tmp_path, bipedga_exe, spec_file, reference):
+    """resume --generations N continues a finished run; generation g depends only on g-1 and (seed, r, g)."""
+    short = tmp_path / "spec5.yaml"
+    short.write_text(SPEC.replace("generations: 8", "generations: 5"))
+    run_dir = tmp_path / "run"
+    assert run_cli(bipedga_exe, "evolve", short, "--out", run_dir).returncode == 0
+    assert generations_complete(run_dir / "replicate-01" / "evolution.h5") == 5
+    fails(run_cli(bipedga_exe, "resume", run_dir, "--generations", "4"), "extended", "not shortened")
+    res = run_cli(bipedga_exe, "resume", run_dir, "--generations", "8")
+    assert res.returncode == 0, res.stderr
+    assert_identical_runs(reference, run_dir)
+    assert "generations: 8" in (run_dir / "spec.yaml").read_text()
+
+
 def test_resume_refuses_a_changed_spec_and_names_the_setting(tmp_path, bipedga_exe, spec_file, reference):
     run_dir = tmp_path / "run"
     shutil.copytree(reference, run_dir)
@@ -243,8 +257,8 @@ def test_resume_refuses_a_changed_spec_and_names_the_setting(tmp_path, bipedga_e
     changed.write_text(SPEC.replace("ga:\n", "ga:\n  mutations_per_genome: 5.0\n"))
     res = run_cli(bipedga_exe, "evolve", changed, "--out", run_dir, "--resume")
     fails(res, run_dir, "ga.mutations_per_genome was 7.0, now 5.0")
-    res = run_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir, "--resume", "--generations", "9")
-    fails(res, "ga.generations was 8, now 9")
+    res = run_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir, "--resume", "--seed", "12")
+    fails(res, "run.seed was 11, now 12")
     assert snapshot(run_dir) == before
 
 
