@@ -69,20 +69,22 @@ class World:
             raise RuntimeError("could not connect to PyBullet")
         self._urdf_dir = tempfile.mkdtemp(prefix="bipedga-urdf-")
         self._urdf_cache: dict[str, str] = {}  # URDF text -> its file, least recently used first
+        self._urdf_count = 0
         self.robot = -1
         self.ground = -1
 
     # -- building -----------------------------------------------------------------
     def _urdf_file(self, urdf_text: str) -> str:
-        # PyBullet loads URDF from files only. Recent bodies keep their file (an elite genome is
-        # evaluated again in a replay); older ones are dropped, because in evolution nearly
-        # every genome has a body of its own and an unbounded cache is only memory growth.
+        # PyBullet loads URDF from files only, and caches what it read by file name: a name must
+        # never be reused for other content, or a later body would silently load an earlier one.
+        # Recent bodies keep their file (an elite genome is evaluated again); older files are
+        # deleted, because in evolution nearly every genome has a body of its own.
         path = self._urdf_cache.pop(urdf_text, None)
         if path is None:
-            if len(self._urdf_cache) >= URDF_FILES_KEPT:  # reuse the least recently used body's file
-                path = self._urdf_cache.pop(next(iter(self._urdf_cache)))
-            else:
-                path = os.path.join(self._urdf_dir, f"biped-{len(self._urdf_cache)}.urdf")
+            if len(self._urdf_cache) >= URDF_FILES_KEPT:
+                os.unlink(self._urdf_cache.pop(next(iter(self._urdf_cache))))
+            self._urdf_count += 1
+            path = os.path.join(self._urdf_dir, f"biped-{self._urdf_count}.urdf")
             Path(path).write_text(urdf_text)
         self._urdf_cache[urdf_text] = path  # most recently used last
         return path
