@@ -29,29 +29,32 @@ from bipedga.sim import World
 from bipedga.spec import Spec, parse_spec
 
 HERE = Path(__file__).resolve().parent
-WALKERS = HERE / "walkers.json"  # genomes that complete 2000 steps (written from results/)
+FULL_EPISODE = HERE / "full_episode_genomes.json"  # evolved champions (results/) that run all 2000 steps
 
 
 def bench_genomes(spec: Spec) -> list[np.ndarray]:
     """Genomes that run the whole episode, so early stops do not flatter the figures."""
     genomes = []
-    if WALKERS.is_file():
-        genomes = [np.array(g) for g in json.loads(WALKERS.read_text()).get(spec.controller.value, [])]
-    return genomes or [standing(spec.controller)]
+    if FULL_EPISODE.is_file():
+        genomes = [np.array(g) for g in json.loads(FULL_EPISODE.read_text()).get(spec.controller.value, [])]
+    return genomes + [standing(spec.controller)]
 
 
-def physics_steps_per_s(spec: Spec, genome: np.ndarray, steps: int) -> float:
-    """Bare stepSimulation of the same body, motors commanded once (the limit)."""
+def physics_steps_per_s(spec: Spec, genomes: list[np.ndarray], steps: int) -> float:
+    """Bare stepSimulation of the same bodies, standing with both feet down as the evaluated
+    genomes do, motors commanded once to hold still (the limit: nothing but the physics)."""
     world = World()
-    parts = split_genome(genome, spec.controller)
-    world.build(spec, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), spec.actuator.max_torque))
-    world.drive([0.3, -0.2, 0.1, -0.3, 0.2, -0.1], spec.actuator.max_torque)
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        world.step()
-    dt = time.perf_counter() - t0
+    total = 0.0
+    for genome in genomes:
+        parts = split_genome(genome, spec.controller)
+        world.build(spec, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), spec.actuator.max_torque))
+        world.drive([0.0] * 6, spec.actuator.max_torque)
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            world.step()
+        total += time.perf_counter() - t0
     world.close()
-    return steps / dt
+    return steps * len(genomes) / total
 
 
 def episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> tuple[float, float]:
@@ -107,13 +110,13 @@ def main() -> None:
 
     spec = Spec()  # the paper's settings: decoupled controller, 2000 steps
     genomes = bench_genomes(spec)
-    physics = physics_steps_per_s(spec, genomes[0], 2000 if q else 20000)
+    physics = physics_steps_per_s(spec, genomes, 2000 if q else 6000)
     ep_rate, setup = episode_steps_per_s(spec, genomes, 1 if q else 3)
     step_time_2000 = 2000 / ep_rate
 
     # A fixed evolution: random genomes fall early, so this measures the whole pipeline as a run sees it.
     evo = parse_spec({"name": "bench", "ga": {"population": 20 if q else 40, "generations": 2 if q else 4},
-                      "run": {"seed": 7, "replicates": 1, "chunk_size": 5}, "record": {"champion_trajectories": "changed"}})
+                      "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
     rates = {}
     for n in (1, 2):
         ex = LocalExecutor(n)
