@@ -133,8 +133,10 @@ def main() -> None:
         except Exception as exc:  # the extra may be missing; say so rather than fail
             print(f"dask: not measured ({exc})", file=sys.stderr)
 
-    marks = [200, 2000] if not q else [20, 200]
-    mem_spec = spec.with_overrides(episode={"steps": 200})
+    # Memory after 200 and 2000 evaluations of short episodes: world building, not stepping,
+    # is what could leak, and short episodes keep the measurement to seconds.
+    marks = [200, 2000]
+    mem_spec = spec.with_overrides(episode={"steps": 50 if q else 200})
     ex = LocalExecutor(1)
     rss = ex.map(_rss_worker, [(mem_spec, genomes[0], marks)])[0]
     ex.close()
