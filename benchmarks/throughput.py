@@ -114,8 +114,9 @@ def main() -> None:
     ep_rate, setup = episode_steps_per_s(spec, genomes, 1 if q else 3)
     step_time_2000 = 2000 / ep_rate
 
-    # A fixed evolution: random genomes fall early, so this measures the whole pipeline as a run sees it.
-    evo = parse_spec({"name": "bench", "ga": {"population": 20 if q else 40, "generations": 2 if q else 4},
+    # A fixed evolution at the paper's population: random genomes fall early, so this measures
+    # the whole pipeline (GA, hand-offs, champion re-runs, HDF5) as the first generations of a run see it.
+    evo = parse_spec({"name": "bench", "ga": {"population": 40 if q else 200, "generations": 2 if q else 4},
                       "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
     rates = {}
     for n in (1, 2):
