@@ -22,7 +22,7 @@ test: $(STAMP)  ## run the whole test suite
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)
-	$(BIN)/ruff check bipedga tests benchmarks
+	$(BIN)/ruff check bipedga tests benchmarks results
 
 bench: $(STAMP)  ## throughput benchmark: ratios against the bare physics
 	$(BIN)/python benchmarks/throughput.py

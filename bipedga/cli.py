@@ -91,7 +91,7 @@ def resume(
     executor: Optional[str] = typer.Option(None, "--executor", help="'local' or 'dask'."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address."),
     generations: Optional[int] = typer.Option(None, "--generations",
-                                              help="Go on to this many generations (extends a finished run; same results as a longer run from the start)."),
+                                              help="Go on to this many generations (extends a finished run, as if asked for from the start)."),
 ) -> None:
     """Continue every unfinished replicate of RUN_DIR from its last complete generation (or extend it)."""
     from bipedga.spec import load_spec
@@ -107,7 +107,8 @@ def resume(
 
 
 def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
-    from bipedga.evolve import GenerationStatus, evolve as run_evolve, prepare_run_dir
+    from bipedga.evolve import GenerationStatus, prepare_run_dir
+    from bipedga.evolve import evolve as run_evolve
     from bipedga.executor import make_executor
 
     # The executor first: a Dask scheduler that cannot be reached leaves no run directory behind.
@@ -228,7 +229,7 @@ def compare(
 ) -> None:
     """Statistics across conditions: Mann-Whitney U and effect size on each metric of the replicates' champions."""
     from bipedga import compare as cp
-    from bipedga.plots import _save, compare_figure
+    from bipedga.plots import compare_figure, save_figure
     from bipedga.report import default_out
 
     if len(run_dirs) < 2:
@@ -253,7 +254,7 @@ def compare(
     console.print(table)
     out_dir = out if out is not None else default_out(run_dirs)
     paths = cp.write_outputs(conditions, tests, out_dir)
-    paths.append(_save(compare_figure(conditions, cp.METRICS), out_dir / "compare.png"))
+    paths.append(save_figure(compare_figure(conditions, cp.METRICS), out_dir / "compare.png"))
     for path in paths:
         console.print(f"wrote {path}", highlight=False)
 
@@ -272,7 +273,7 @@ def robustness(
 
     from bipedga import robustness as rb
     from bipedga.executor import make_executor
-    from bipedga.plots import _save, robustness_figure
+    from bipedga.plots import robustness_figure, save_figure
     from bipedga.replay import load_champion
 
     if steps < 1 or trials < 1:
@@ -300,7 +301,7 @@ def robustness(
                 w.writerow([r.test, r.level, r.trials, r.survived, r.fraction, r.mean_distance])
     except OSError as exc:
         raise BipedgaError(f"{out_dir}: cannot write robustness results: {exc.strerror or exc}") from None
-    png = _save(robustness_figure(rows, f"{champ.controller}: {champion}", rb.UNITS), out_dir / "robustness.png")
+    png = save_figure(robustness_figure(rows, f"{champ.controller}: {champion}", rb.UNITS), out_dir / "robustness.png")
     console.print(f"wrote {csv_path}\nwrote {png}", highlight=False)
 
 

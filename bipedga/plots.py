@@ -304,7 +304,7 @@ def plot_run(run_dir: Path, out_dir: Path | None = None, fmt: str = "png", steps
 
 
 # -- beyond the paper: conditions compared, robustness ------------------------------------------
-def _save(fig: Figure, path: Path) -> Path:
+def save_figure(fig: Figure, path: Path) -> Path:
     try:
         fig.savefig(path, dpi=DPI, bbox_inches="tight")
     except OSError as exc:

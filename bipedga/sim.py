@@ -42,9 +42,8 @@ def _import_pybullet_quietly():
 
 pb = _import_pybullet_quietly()
 
-from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height
-from bipedga.spec import Spec
-
+from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height  # noqa: E402 - after pybullet, imported quietly above
+from bipedga.spec import Spec  # noqa: E402
 
 URDF_FILES_KEPT = 64  # bodies whose URDF file a world keeps
 

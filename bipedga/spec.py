@@ -52,7 +52,7 @@ class BodySpec(_Section):
     self_collision: bool = Field(True, description="[U] Whether the two legs collide with each other (links of one leg never collide with their own ancestors).")
 
     @model_validator(mode="after")
-    def _ranges_ordered(self) -> "BodySpec":
+    def _ranges_ordered(self) -> BodySpec:
         for name in ("radius_range", "mass_range", "hip_pitch_range", "hip_roll_range", "knee_range"):
             lo, hi = getattr(self, name)
             if not lo < hi:
@@ -106,7 +106,7 @@ class GASpec(_Section):
     decimals: int = Field(2, ge=0, le=15, description="[P] Gene values are rounded to this many decimals.")
 
     @model_validator(mode="after")
-    def _sizes_fit(self) -> "GASpec":
+    def _sizes_fit(self) -> GASpec:
         if self.keep_fraction + self.crossover_fraction >= 1:
             raise ValueError("keep_fraction + crossover_fraction must be below 1 so that some mutated copies are made")
         return self
@@ -155,7 +155,7 @@ class Spec(_Section):
     run: RunSpec = Field(default_factory=RunSpec, description="Replicates, seeds, executor.")
     record: RecordSpec = Field(default_factory=RecordSpec, description="What is stored.")
 
-    def with_overrides(self, **sections: dict[str, Any]) -> "Spec":
+    def with_overrides(self, **sections: dict[str, Any]) -> Spec:
         """A copy with some fields of some sections replaced, validated again."""
         data = self.model_dump(mode="json")
         for section, values in sections.items():

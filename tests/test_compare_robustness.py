@@ -11,7 +11,8 @@ import pytest
 from scipy.stats import mannwhitneyu
 
 from bipedga import compare as cp
-from bipedga import evolve, robustness as rb
+from bipedga import evolve
+from bipedga import robustness as rb
 from bipedga.executor import InlineExecutor, LocalExecutor
 from bipedga.replay import load_champion
 
@@ -58,7 +59,7 @@ def test_compare_command_writes_tables_and_figure(two_conditions, tmp_path, bipe
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     assert "Mann-Whitney" in res.stdout
-    rows = list(csv.DictReader(open(out / "compare.csv")))
+    rows = list(csv.DictReader((out / "compare.csv").read_text().splitlines()))
     assert {r["metric"] for r in rows} == set(cp.METRICS)
     assert all(r["a"] == "decoupled" and r["b"] == "global_sensing" for r in rows)
     assert "| decoupled |" in (out / "compare.md").read_text()
@@ -108,7 +109,7 @@ def test_robustness_command_writes_csv_and_figure(two_conditions, tmp_path, bipe
     res = subprocess.run([str(bipedga_exe), "robustness", str(two_conditions[0] / "best.h5"), "--steps", "200",
                           "--trials", "1", "--workers", "0", "--out", str(out)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
-    rows = list(csv.DictReader(open(out / "robustness.csv")))
+    rows = list(csv.DictReader((out / "robustness.csv").read_text().splitlines()))
     assert {r["test"] for r in rows} == set(rb.TESTS)
     assert all(0.0 <= float(r["fraction"]) <= 1.0 for r in rows)
     assert (out / "robustness.png").stat().st_size > 10_000
