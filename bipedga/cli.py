@@ -92,6 +92,7 @@ def resume(
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address."),
     generations: Optional[int] = typer.Option(None, "--generations",
                                               help="Go on to this many generations (extends a finished run, as if asked for from the start)."),
+    replicates: Optional[int] = typer.Option(None, "--replicates", help="Add replicates up to this many (as if asked for from the start)."),
 ) -> None:
     """Continue every unfinished replicate of RUN_DIR from its last complete generation (or extend it)."""
     from bipedga.spec import load_spec
@@ -101,6 +102,8 @@ def resume(
     spec = load_spec(run_dir / "spec.yaml")
     executor = executor or ("dask" if scheduler else None)
     over = {k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None}
+    if replicates is not None:
+        over["replicates"] = replicates
     if over or generations is not None:
         spec = spec.with_overrides(run=over, ga={"generations": generations})
     _run_evolution(spec, run_dir, overwrite=False, resume=True)

@@ -73,10 +73,10 @@ def _champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarr
 #: Run settings that say how and where evaluations run; results never depend on them, so a
 #: resumed run may change them.
 EXECUTION_FIELDS = frozenset({"run.workers", "run.executor", "run.scheduler", "run.chunk_size", "run.recycle_after"})
-#: A resumed run may also go on for more generations: generation g depends only on generation g-1
-#: and on (seed, replicate, g), so a run extended from 40 to 100 generations is bit for bit a
-#: 100-generation run.
-EXTENSIBLE_FIELDS = frozenset({"ga.generations"})
+#: A resumed run may also go on for more generations or add replicates: generation g depends only
+#: on generation g-1 and on (seed, replicate, g), so a run extended from 40 to 100 generations, or
+#: from 3 to 6 replicates, is bit for bit the run asked for that size from the start.
+EXTENSIBLE_FIELDS = frozenset({"ga.generations", "run.replicates"})
 
 
 def _flat(spec: Spec) -> dict[str, object]:
@@ -218,7 +218,10 @@ def prepare_run_dir(run_dir: Path, spec: Spec, overwrite: bool = False, resume: 
         if spec.ga.generations < stored.ga.generations:
             raise BipedgaError(f"{run_dir}: ran for {stored.ga.generations} generations; a run can be extended "
                                f"(--generations above {stored.ga.generations}), not shortened")
-        if spec.ga.generations > stored.ga.generations:
+        if spec.run.replicates < stored.run.replicates:
+            raise BipedgaError(f"{run_dir}: has {stored.run.replicates} replicates; replicates can be added "
+                               f"(--replicates above {stored.run.replicates}), not dropped")
+        if (spec.ga.generations, spec.run.replicates) != (stored.ga.generations, stored.run.replicates):
             try:
                 (run_dir / "spec.yaml").write_text(dump_spec(spec))
             except OSError as exc:

@@ -247,6 +247,19 @@ def test_a_finished_run_extended_to_more_generations_equals_the_longer_run(tmp_p
     assert "generations: 8" in (run_dir / "spec.yaml").read_text()
 
 
+def test_replicates_added_to_a_finished_run_equal_the_larger_run(tmp_path, bipedga_exe, spec_file, reference):
+    """resume --replicates N adds replicates; replicate r depends only on (seed, r)."""
+    one = tmp_path / "spec1.yaml"
+    one.write_text(SPEC.replace("replicates: 2", "replicates: 1"))
+    run_dir = tmp_path / "run"
+    assert run_cli(bipedga_exe, "evolve", one, "--out", run_dir).returncode == 0
+    assert not (run_dir / "replicate-01").exists()
+    res = run_cli(bipedga_exe, "resume", run_dir, "--replicates", "2")
+    assert res.returncode == 0, res.stderr
+    assert_identical_runs(reference, run_dir)
+    fails(run_cli(bipedga_exe, "resume", run_dir, "--replicates", "1"), "not dropped")
+
+
 def test_resume_refuses_a_changed_spec_and_names_the_setting(tmp_path, bipedga_exe, spec_file, reference):
     run_dir = tmp_path / "run"
     shutil.copytree(reference, run_dir)
