@@ -169,11 +169,17 @@ class LocalExecutor:
 _EVALUATION_LOCK = threading.Lock()
 
 
-def _one_at_a_time(fn: Callable[..., Any], *args: Any) -> Any:
-    """Run fn holding this process's lock. A Dask worker may run tasks in several threads, but a
-    process has one physics client (sim.process_world), which two threads must not drive at once."""
+def _batch_one_at_a_time(fn: Callable[..., Any], batch: Sequence[tuple]) -> list[Any]:
+    """Several tasks as one Dask task, run in order holding this process's lock. A Dask worker may
+    run tasks in several threads, but a process has one physics client (sim.process_world),
+    which two threads must not drive at once."""
     with _EVALUATION_LOCK:
-        return fn(*args)
+        return [fn(*t) for t in batch]
+
+
+#: Dask tasks per worker thread in one map: enough to balance uneven episodes, few enough
+#: that Dask's per-task overhead (milliseconds) stays small against the evaluations.
+DASK_TASKS_PER_THREAD = 4
 
 
 class DaskExecutor:
@@ -211,10 +217,15 @@ class DaskExecutor:
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
         from dask.distributed import KilledWorker
 
+        # Consecutive tasks are grouped so that each worker thread gets a few Dask tasks per map;
+        # results come back in the order of `tasks` whatever the grouping.
+        threads = max(1, sum(self._client.nthreads().values()))
+        size = max(1, math.ceil(len(tasks) / (threads * DASK_TASKS_PER_THREAD)))
+        batches = [list(tasks[i : i + size]) for i in range(0, len(tasks), size)]
         # pure=False: the same task sent twice (a resumed run) must run, not hit a cache.
-        futures = [self._client.submit(_one_at_a_time, fn, *t, pure=False, retries=self.retries) for t in tasks]
+        futures = [self._client.submit(_batch_one_at_a_time, fn, b, pure=False, retries=self.retries) for b in batches]
         try:
-            return self._client.gather(futures)
+            return [r for batch in self._client.gather(futures) for r in batch]
         except KilledWorker as exc:
             raise BipedgaError(f"Dask workers kept dying on one evaluation ({exc}); giving up "
                                "(finished generations are saved; resume the run when the cause is fixed)") from None
