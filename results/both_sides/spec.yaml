@@ -53,7 +53,7 @@ ga:
   decimals: 2
 run:
   seed: 2003
-  replicates: 3
+  replicates: 6
   workers: 2
   executor: local
   scheduler: null
