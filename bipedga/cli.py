@@ -279,8 +279,8 @@ def robustness(
     from bipedga.plots import robustness_figure, save_figure
     from bipedga.replay import load_champion
 
-    if steps < 1 or trials < 1:
-        raise BipedgaError("--steps and --trials must be at least 1")
+    if steps < 1 or trials < 1 or workers < 0:
+        raise BipedgaError("--steps and --trials must be at least 1, --workers at least 0")
     champ, spec = load_champion(champion)
     executor = make_executor(spec.run.model_copy(update={"workers": workers, "executor": "local"}))
     try:
