@@ -40,42 +40,58 @@ def bench_genomes(spec: Spec) -> list[np.ndarray]:
     return genomes + [standing(spec.controller)]
 
 
-def physics_steps_per_s(spec: Spec, genomes: list[np.ndarray], steps: int) -> float:
-    """Bare stepSimulation of the same bodies, standing with both feet down as the evaluated
-    genomes do, motors commanded once to hold still (the limit: nothing but the physics)."""
-    world = World()
-    total = 0.0
+class _CommandLog(World):
+    """A world that remembers the motor commands an evaluation sends."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.commands: list[list[float]] = []
+
+    def drive(self, target_velocities: list[float], max_torque: float) -> None:
+        self.commands.append(target_velocities)
+        super().drive(target_velocities, max_torque)
+
+
+def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> tuple[float, float, float]:
+    """The limit and the full evaluation, timed alternately on the same genomes.
+
+    The limit: each genome's evaluation is run once to log its motor commands; the body is then
+    rebuilt and the log replayed open loop, one motor command and one stepSimulation per step,
+    with no sensors, networks or stop checks. The simulation is deterministic, so the body goes
+    through exactly the evaluation's states and contacts, and the difference to the full
+    evaluation (world building included) is what bipedga adds.
+    Returns physics steps/s, episode steps/s and the setup (world building) time per evaluation.
+    """
+    world = _CommandLog()
+    tau = spec.actuator.max_torque
+    logs = []
     for genome in genomes:
+        world.commands = []
+        episode.evaluate(spec, genome, world=world)
         parts = split_genome(genome, spec.controller)
-        world.build(spec, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), spec.actuator.max_torque))
-        world.drive([0.0] * 6, spec.actuator.max_torque)
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            world.step()
-        total += time.perf_counter() - t0
-    world.close()
-    return steps * len(genomes) / total
-
-
-def episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> tuple[float, float]:
-    """Full evaluations in this process; also the setup (world building) time per evaluation."""
-    world = World()
-    total_steps, t_total = 0, 0.0
+        logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau), world.commands))
+    drive = super(_CommandLog, world).drive  # the real motor command, without the logging
+    physics_steps = episode_steps = 0
+    physics_time = episode_time = 0.0
     for _ in range(repeats):
-        for g in genomes:
+        for genome, urdf, commands in logs:
+            world.build(spec, urdf)
             t0 = time.perf_counter()
-            r = episode.evaluate(spec, g, world=world)
-            t_total += time.perf_counter() - t0
-            total_steps += r.steps
-    t0 = time.perf_counter()
+            for v in commands:
+                drive(v, tau)
+                world.step()
+            physics_time += time.perf_counter() - t0
+            physics_steps += len(commands)
+            t0 = time.perf_counter()
+            episode_steps += episode.evaluate(spec, genome, world=world).steps
+            episode_time += time.perf_counter() - t0
     n_setup = 50
+    t0 = time.perf_counter()
     for i in range(n_setup):
-        parts = split_genome(genomes[i % len(genomes)], spec.controller)
-        urdf = build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), spec.actuator.max_torque)
-        world.build(spec, urdf)
+        world.build(spec, logs[i % len(logs)][1])
     setup = (time.perf_counter() - t0) / n_setup
     world.close()
-    return total_steps / t_total, setup
+    return physics_steps / physics_time, episode_steps / episode_time, setup
 
 
 def evolve_evals_per_s(spec: Spec, executor) -> float:
@@ -110,8 +126,7 @@ def main() -> None:
 
     spec = Spec()  # the paper's settings: decoupled controller, 2000 steps
     genomes = bench_genomes(spec)
-    physics = physics_steps_per_s(spec, genomes, 2000 if q else 6000)
-    ep_rate, setup = episode_steps_per_s(spec, genomes, 1 if q else 3)
+    physics, ep_rate, setup = physics_and_episode_steps_per_s(spec, genomes, 1 if q else 5)
     step_time_2000 = 2000 / ep_rate
 
     # A fixed evolution at the paper's population: random genomes fall early, so this measures
@@ -163,7 +178,7 @@ def main() -> None:
     if args.json:
         print(json.dumps(result))
         return
-    rows = [("physics steps/s (bare stepSimulation)", physics, ""),
+    rows = [("physics steps/s (stepSimulation, logged commands)", physics, ""),
             ("episode steps/s (full evaluation)", ep_rate, f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
             ("evolve evals/s, 1 worker", rates[1], ""),
             ("evolve evals/s, 2 workers", rates[2], f"speed-up {result['speedup_2_workers']:.2f}x (target >= 1.85)"),

@@ -200,6 +200,7 @@ class Network:
         self._z[:, n] = 1.0
         self._zh = np.zeros((a.n_nets, h + 1))
         self._zh[:, h] = 1.0  # the hidden layer's bias neuron
+        self._a = np.zeros((a.n_nets, h))  # hidden activations
         self._n = n
 
     @property
@@ -218,8 +219,15 @@ class Network:
         z[:, n + 1 : n + 1 + h] = self._zh[:, :-1]
         if self.arch.cross:
             z[:, n + 1 + h :] = self._zh[::-1, :-1]
-        self._zh[:, :-1] = np.tanh(0.5 * (z @ self.w_hidden))
-        return np.tanh(0.5 * (self._zh @ self.w_output)).reshape(-1)
+        # In place on kept buffers: the same operations in the same order as
+        # tanh(0.5 * (z @ w)), without the temporaries (a step is dominated by call overheads).
+        a = self._a
+        np.matmul(z, self.w_hidden, out=a)
+        a *= 0.5
+        np.tanh(a, out=self._zh[:, :-1])
+        out = self._zh @ self.w_output
+        out *= 0.5
+        return np.tanh(out, out=out).reshape(-1)
 
 
 def to_range(values: np.ndarray, ranges: np.ndarray) -> np.ndarray:

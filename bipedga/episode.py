@@ -14,6 +14,7 @@ import numpy as np
 
 from bipedga import controller as ctl
 from bipedga.body import JOINT_NAMES, build_urdf, joint_ranges, morphology_from_genes
+from bipedga.errors import BipedgaError
 from bipedga.sim import World, process_world
 from bipedga.spec import Spec
 
@@ -86,7 +87,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     noise_rng = np.random.default_rng(disturbance.seed) if disturbance is not None and disturbance.sensor_noise else None
     pushes = disturbance.pushes if disturbance is not None else {}
 
-    state = world.read()
+    state = world.read(record)
     x0 = state.position[0]
     yaw0 = yaw_of(state.orientation)
     need_feet = arch.uses_global_sensors or record
@@ -132,7 +133,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
         if t in pushes:
             world.apply_push(pushes[t])
         world.step()
-        state = world.read()
+        state = world.read(record)
         if need_feet:
             feet = world.foot_positions()
         if on_step is not None:
@@ -185,9 +186,28 @@ def evaluate_chunk(spec: Spec, genomes: np.ndarray) -> np.ndarray:
     return out
 
 
+def evaluate_chunk_recording(spec: Spec, genomes: np.ndarray, record_from: float) -> tuple[np.ndarray, dict[int, EpisodeResult]]:
+    """`evaluate_chunk`, plus a recorded re-run of each genome whose fitness reaches `record_from`.
+
+    Such a genome may be the generation's new champion, whose trajectory the run stores. Recorded
+    here, on the worker that found it and while the other workers are busy, it does not cost a
+    serial re-run afterwards; the re-run is also the determinism check (same fitness, steps and
+    stop reason). Returns the chunk's (n, 3) results and {index in chunk: recorded result}.
+    """
+    out = evaluate_chunk(spec, genomes)
+    recorded = {}
+    for i in np.flatnonzero(out[:, 0] >= record_from):
+        r = evaluate(spec, genomes[i], record=True)
+        if (r.fitness, r.steps, r.stop_reason) != (out[i, 0], out[i, 1], out[i, 2]):
+            raise BipedgaError(f"determinism broken: a recorded re-run gave fitness {r.fitness!r}, "
+                               f"its evaluation gave {out[i, 0]!r}")
+        recorded[int(i)] = r
+    return out, recorded
+
+
 def record_champion(spec: Spec, genome: np.ndarray, steps: int | None = None) -> EpisodeResult:
     """Evaluate with the full trajectory recorded (a picklable function for executors)."""
     return evaluate(spec, genome, record=True, steps=steps)
 
 
-__all__ = ["JOINT_NAMES", "STOP_REASONS", "EpisodeResult", "Disturbance", "evaluate", "evaluate_chunk", "record_champion"]
+__all__ = ["JOINT_NAMES", "STOP_REASONS", "EpisodeResult", "Disturbance", "evaluate", "evaluate_chunk", "evaluate_chunk_recording", "record_champion"]

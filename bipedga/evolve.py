@@ -49,11 +49,22 @@ def replicate_dir(run_dir: Path, replicate: int) -> Path:
 
 def evaluate_population(spec: Spec, genomes: np.ndarray, executor: Executor) -> np.ndarray:
     """(n, 3) fitness, steps, stop reason for every genome, in order."""
+    return evaluate_population_recording(spec, genomes, executor, None)[0]
+
+
+def evaluate_population_recording(spec: Spec, genomes: np.ndarray, executor: Executor,
+                                  record_from: float | None) -> tuple[np.ndarray, dict[int, episode.EpisodeResult]]:
+    """`evaluate_population`, with the trajectory of every genome whose fitness reaches
+    `record_from` recorded by the worker that evaluated it: {index in genomes: result}."""
     if len(genomes) == 0:
-        return np.zeros((0, 3))
+        return np.zeros((0, 3)), {}
     n = spec.run.chunk_size
-    tasks = [(spec, genomes[i : i + n]) for i in range(0, len(genomes), n)]
-    return np.concatenate(executor.map(episode.evaluate_chunk, tasks))
+    starts = range(0, len(genomes), n)
+    if record_from is None:
+        return np.concatenate(executor.map(episode.evaluate_chunk, [(spec, genomes[i : i + n]) for i in starts])), {}
+    chunks = executor.map(episode.evaluate_chunk_recording, [(spec, genomes[i : i + n], record_from) for i in starts])
+    recorded = {i + j: r for i, (_, rec) in zip(starts, chunks) for j, r in rec.items()}
+    return np.concatenate([c[0] for c in chunks]), recorded
 
 
 def _record(spec: Spec, genome: np.ndarray, fitness: float, executor: Executor) -> episode.EpisodeResult:
@@ -166,9 +177,13 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                 res = evaluate_population(spec, genomes, executor)
                 fitness, steps, reasons = res[:, 0], res[:, 1].astype(np.int32), res[:, 2].astype(np.int8)
                 n_eval = len(genomes)
+                found = {}
             else:
+                # Only a new genome at least as fit as the current champion can replace it.
+                best = float(fitness[ga.rank(fitness)[0]])
                 off = ga.next_generation(rng, genomes, fitness, gas)
-                res = evaluate_population(spec, off.new, executor)
+                res, rec = evaluate_population_recording(spec, off.new, executor, best)
+                found = {len(off.kept) + i: r for i, r in rec.items()}
                 fitness = np.concatenate([fitness[off.kept], res[:, 0]])
                 steps = np.concatenate([steps[off.kept], res[:, 1].astype(np.int32)])
                 reasons = np.concatenate([reasons[off.kept], res[:, 2].astype(np.int8)])
@@ -179,7 +194,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             # A resumed run has not recorded its current champion yet; "all" needs its trajectory,
             # but best.h5 already holds that champion, found in an earlier generation.
             if changed or (mode == "all" and best_traj is None):
-                result = _record(spec, genomes[champ], float(fitness[champ]), executor)
+                result = found[champ] if champ in found else _record(spec, genomes[champ], float(fitness[champ]), executor)
                 best_traj = result.trajectory
                 if changed:
                     store.write_champion(rep_dir / "best.h5", _champion_file(spec, replicate, g, genomes[champ], result))

@@ -46,6 +46,10 @@ from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height  # noqa: E402 - a
 from bipedga.spec import Spec  # noqa: E402
 
 URDF_FILES_KEPT = 64  # bodies whose URDF file a world keeps
+# A removed body leaves about 11 KB behind in PyBullet, freed only by resetSimulation: every
+# this many builds the world is reset and its plane made anew (measured: 6000 builds add 65 MB
+# without, nothing with).
+RESET_EVERY = 200
 
 
 @dataclass(slots=True)
@@ -53,7 +57,7 @@ class BodyState:
     """What the sensors and stop checks read after a step."""
 
     angles: np.ndarray  # (6,)
-    velocities: list[float]  # (6,)
+    velocities: list[float] | None  # (6,), None unless read asked for them
     position: tuple[float, float, float]  # waist centre of mass
     orientation: tuple[float, float, float, float]  # waist quaternion (x, y, z, w)
     contact: tuple[bool, bool]  # left, right foot on the ground
@@ -71,6 +75,9 @@ class World:
         self._urdf_count = 0
         self.robot = -1
         self.ground = -1
+        self._decorated = False
+        self._removed = 0  # bodies removed since the last reset
+        self._forces = [0.0] * 6  # the torque ceilings last sent, reused while unchanged
 
     # -- building -----------------------------------------------------------------
     def _urdf_file(self, urdf_text: str) -> str:
@@ -96,16 +103,27 @@ class World:
         """
         c = self.client
         ph = spec.physics
-        pb.resetSimulation(physicsClientId=c)
+        if self.ground >= 0 and not visual_ground and not self._decorated and self._removed < RESET_EVERY:
+            # The last episode's biped is removed and the plane kept: resetSimulation and a new
+            # plane cost 1.2 ms, three times the loading of the biped. A removed body leaves no contact manifold or
+            # constraint behind, and overlapping pairs are sorted (deterministicOverlappingPairs),
+            # so the new biped sees the same world as after a reset; tests check this bit for bit.
+            pb.removeBody(self.robot, physicsClientId=c)
+            self._removed += 1
+        else:
+            pb.resetSimulation(physicsClientId=c)
+            plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+            visual = -1
+            if visual_ground:
+                visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[500, 500, 0.001], rgbaColor=[0.55, 0.6, 0.55, 1],
+                                              visualFramePosition=[0, 0, -0.001], physicsClientId=c)
+            self.ground = pb.createMultiBody(0, plane, visual, physicsClientId=c)
+            # A decorated world (visual ground, video scenery) is rebuilt from scratch next time.
+            self._decorated = visual_ground
+            self._removed = 0
         pb.setGravity(-ph.gravity * math.sin(slope), 0, -ph.gravity * math.cos(slope), physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=ph.time_step, numSolverIterations=ph.solver_iterations,
                                      deterministicOverlappingPairs=1, physicsClientId=c)
-        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
-        visual = -1
-        if visual_ground:
-            visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[500, 500, 0.001], rgbaColor=[0.55, 0.6, 0.55, 1],
-                                          visualFramePosition=[0, 0, -0.001], physicsClientId=c)
-        self.ground = pb.createMultiBody(0, plane, visual, physicsClientId=c)
         pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution, physicsClientId=c)
 
         # Implicit cylinders: true round feet (by default PyBullet turns a URDF cylinder into a
@@ -116,6 +134,9 @@ class World:
             flags |= pb.URDF_IGNORE_VISUAL_SHAPES
         if spec.body.self_collision:
             flags |= pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
+        # TinyRenderer would mesh and hull every collision shape as a stand-in visual (visual
+        # shapes are ignored), 80 % of loadURDF's time; evaluation worlds never render.
+        pb.configureDebugVisualizer(pb.COV_ENABLE_TINY_RENDERER, int(visual_ground), physicsClientId=c)
         self.robot = pb.loadURDF(self._urdf_file(urdf_text), [0, 0, start_height(spec.body)], [0, 0, 0, 1],
                                  flags=flags, physicsClientId=c)
         names = {}
@@ -140,14 +161,17 @@ class World:
     # -- stepping -----------------------------------------------------------------
     def drive(self, target_velocities: list[float], max_torque: float) -> None:
         """Eq. (1): each joint moves at its commanded velocity unless that needs more than max_torque."""
+        if self._forces[0] != max_torque:
+            self._forces = [max_torque] * 6
         pb.setJointMotorControlArray(self.robot, self.joints, pb.VELOCITY_CONTROL,
-                                     targetVelocities=target_velocities, forces=[max_torque] * 6,
+                                     targetVelocities=target_velocities, forces=self._forces,
                                      physicsClientId=self.client)
 
     def step(self) -> None:
         pb.stepSimulation(physicsClientId=self.client)
 
-    def read(self) -> BodyState:
+    def read(self, velocities: bool = True) -> BodyState:
+        """The state after the last step; joint velocities only if asked (evaluation needs none)."""
         c = self.client
         js = pb.getJointStates(self.robot, self.joints, physicsClientId=c)
         pos, orn = pb.getBasePositionAndOrientation(self.robot, physicsClientId=c)
@@ -158,7 +182,7 @@ class World:
                 left = True
             elif cp[3] == fr:
                 right = True
-        return BodyState(np.array([s[0] for s in js]), [s[1] for s in js], pos, orn, (left, right))
+        return BodyState(np.array([s[0] for s in js]), [s[1] for s in js] if velocities else None, pos, orn, (left, right))
 
     def foot_positions(self) -> np.ndarray:
         """(2, 3) world positions of the feet's centres."""
@@ -188,6 +212,7 @@ class World:
         centres = [[x_range[0] + (i + 0.5) * tile, y_range[0] + (j + 0.5) * tile, 0.001]
                    for i in range(nx) for j in range(ny) if (i + j) % 2 == 0]
         # One batch of bodies sharing one shape: TinyRenderer draws small tiles fast, huge boxes slowly.
+        self._decorated = True
         shape = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[tile / 2, tile / 2, 0.001], rgbaColor=[0.45, 0.5, 0.45, 1],
                                      physicsClientId=c)
         pb.createMultiBody(0, -1, shape, batchPositions=centres, physicsClientId=c)

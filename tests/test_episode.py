@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from bipedga import controller as ctl
-from bipedga import episode
-from bipedga.body import joint_ranges
+from bipedga import episode, sim
+from bipedga.body import build_urdf, joint_ranges, morphology_from_genes
 from bipedga.errors import BipedgaError
 from bipedga.executor import LocalExecutor
 
@@ -369,3 +369,40 @@ def test_bit_identical_in_a_worker_process(reference, random_genome):
         ex.close()
     assert remote.fitness == ref.fitness and same_trajectory(remote.trajectory, ref.trajectory)
     np.testing.assert_array_equal(np.concatenate(chunks), episode.evaluate_chunk(spec, genomes))
+
+
+def test_a_reused_world_gives_a_fresh_worlds_results(reference, monkeypatch):
+    """A world keeps its plane and only swaps the biped between episodes, resetting fully every
+    RESET_EVERY builds and after a decorated (video) build; every path must give exactly the
+    result of a fresh world, also right after an episode on a slope (gravity tilted)."""
+    spec, g, ref = reference
+    monkeypatch.setattr(sim, "RESET_EVERY", 3)
+    world = sim.World()
+    try:
+        paths = []
+        for i in range(8):  # crosses the reset boundary twice
+            if i == 2:
+                episode.evaluate(spec, g, world=world, disturbance=episode.Disturbance(slope=0.05))
+            if i == 5:
+                world.build(spec, build_urdf(spec.body, morphology_from_genes(np.zeros(3), spec.body), 30.0), visual_ground=True)
+                world.add_video_scenery((-2.0, 2.0), (-2.0, 2.0))
+            paths.append("reset" if world.ground < 0 or world._removed >= sim.RESET_EVERY or world._decorated else "swap")
+            r = episode.evaluate(spec, g, record=True, world=world)
+            assert (r.fitness, r.steps, r.stop_reason) == (ref.fitness, ref.steps, ref.stop_reason), f"build {i} ({paths[-1]})"
+            assert same_trajectory(r.trajectory, ref.trajectory), f"build {i} ({paths[-1]})"
+    finally:
+        world.close()
+    assert "reset" in paths and paths.count("swap") >= 4
+
+
+def test_chunk_recording_records_exactly_the_genomes_reaching_the_threshold(reference, random_genome):
+    spec, g, ref = reference
+    genomes = np.array([random_genome("global_sensing", seed=s) for s in range(4)] + [g])
+    plain = episode.evaluate_chunk(spec, genomes)
+    threshold = float(np.sort(plain[:, 0])[2])
+    out, recorded = episode.evaluate_chunk_recording(spec, genomes, threshold)
+    np.testing.assert_array_equal(out, plain)
+    assert sorted(recorded) == list(np.flatnonzero(plain[:, 0] >= threshold)) and len(recorded) >= 3
+    for i, r in recorded.items():
+        again = episode.record_champion(spec, genomes[i])
+        assert r.fitness == plain[i, 0] and same_trajectory(r.trajectory, again.trajectory)

@@ -17,7 +17,7 @@ import typer.main
 import bipedga
 from bipedga import episode, store
 from bipedga.cli import app
-from bipedga.evolve import evaluate_population
+from bipedga.evolve import evaluate_population, evolve, prepare_run_dir
 from bipedga.executor import InlineExecutor, LocalExecutor
 from bipedga.spec import load_spec, spec_from_text
 
@@ -209,6 +209,31 @@ def test_inline_executor_gives_the_same_population_results(make_spec, random_gen
     inline = evaluate_population(spec, genomes, InlineExecutor())
     assert inline.shape == (7, 3)
     assert np.array_equal(inline, episode.evaluate_chunk(spec, genomes))
+
+
+class _CountingExecutor(InlineExecutor):
+    def __init__(self) -> None:
+        self.calls: list[str] = []
+
+    def map(self, fn, tasks):
+        self.calls += [fn.__name__] * len(tasks)
+        return super().map(fn, tasks)
+
+
+def test_new_champions_are_recorded_where_they_were_evaluated(tmp_path, make_spec):
+    """After generation 0 a new champion's trajectory comes back with its evaluation, not from a
+    serial re-run that would leave the other workers idle; the stored result is the same."""
+    spec = make_spec(ga={"population": 12, "generations": 5}, episode={"steps": 150}, run={"replicates": 1})
+    ex = _CountingExecutor()
+    prepare_run_dir(tmp_path / "run", spec)
+    evolve(spec, tmp_path / "run", ex)
+    ev = store.read_evolution(tmp_path / "run" / "replicate-00" / "evolution.h5")
+    assert len(ev.trajectory_generations) >= 2  # the champion changed after generation 0
+    assert ex.calls.count("record_champion") == 1  # generation 0's only
+    for g in ev.trajectory_generations:
+        again = episode.record_champion(spec, ev.champion_genome[g])
+        stored = store.read_trajectory(ev.path, g)
+        assert all(np.array_equal(stored[k], again.trajectory[k]) for k in stored)
 
 
 # -- refusals -----------------------------------------------------------------------
