@@ -69,7 +69,7 @@ def fall_height(spec: Spec) -> float:
 def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | None = None,
              world: World | None = None, disturbance: Disturbance | None = None,
              on_step=None) -> EpisodeResult:
-    """Simulate one genome; fitness is the waist's forward distance (ul) along the initial heading."""
+    """Simulate one genome; fitness is the forward distance (ul) along the initial heading of the waist (or rear foot, spec.episode.fitness)."""
     arch = ctl.architecture(spec.controller)
     parts = ctl.split_genome(genome, spec.controller)
     morph = morphology_from_genes(parts.morphology, spec.body)
@@ -91,7 +91,8 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     x0 = state.position[0]
     yaw0 = yaw_of(state.orientation)
     need_feet = arch.uses_global_sensors or record
-    feet0 = world.foot_positions() if need_feet else None
+    rear_foot = ep.fitness == "rear_foot"
+    feet0 = world.foot_positions() if need_feet or rear_foot else None
     traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
     hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
 
@@ -167,7 +168,12 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             break
 
     steps_run = t + 1 if n_steps > 0 else 0
-    fitness = 0.0 if reason == UNSTABLE else float(state.position[0] - x0)
+    if reason == UNSTABLE:
+        fitness = 0.0
+    elif rear_foot:
+        fitness = float(np.min(world.foot_positions()[:, 0] - feet0[:, 0]))
+    else:
+        fitness = float(state.position[0] - x0)
     if record:
         traj = {k: v[:steps_run] for k, v in traj.items()}
         traj["hidden"] = hidden_log[:steps_run]

@@ -91,6 +91,7 @@ class EpisodeSpec(_Section):
     max_yaw: float = Field(0.9, gt=0, description="[P] Stop when the waist turns more than this from its initial heading, rad (a twist).")
     fall_height: float | None = Field(None, description="[P] Stop when the waist's centre of mass falls below this height, ul; default (null) is the initial knee height.")
     airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop).")
+    fitness: Literal["waist", "rear_foot"] = Field("waist", description="[P] What the fitness measures, forward along the initial heading (ul) at the end of the evaluation: 'waist', the paper's, the waist's centre of mass (so a forward fall pays about 3.4 ul); or 'rear_foot', not the paper's, the foot further back, which a fall barely moves and only stepping advances (a control, results/README.md).")
 
 
 class GASpec(_Section):
