@@ -45,10 +45,11 @@ class _CommandLog(World):
 
     def __init__(self) -> None:
         super().__init__()
-        self.commands: list[list[float]] = []
+        self.commands: list[list[float]] | None = None  # logging only while a list is set
 
     def drive(self, target_velocities: list[float], max_torque: float) -> None:
-        self.commands.append(target_velocities)
+        if self.commands is not None:
+            self.commands.append(target_velocities)
         super().drive(target_velocities, max_torque)
 
 
@@ -70,21 +71,28 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
         episode.evaluate(spec, genome, world=world)
         parts = split_genome(genome, spec.controller)
         logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau), world.commands))
+    world.commands = None
     drive = super(_CommandLog, world).drive  # the real motor command, without the logging
     physics_steps = episode_steps = 0
     physics_time = episode_time = 0.0
     for _ in range(repeats):
         for genome, urdf, commands in logs:
             world.build(spec, urdf)
+            x0 = world.read().position[0]
             t0 = time.perf_counter()
             for v in commands:
                 drive(v, tau)
                 world.step()
             physics_time += time.perf_counter() - t0
+            replayed = world.read().position[0] - x0
             physics_steps += len(commands)
             t0 = time.perf_counter()
-            episode_steps += episode.evaluate(spec, genome, world=world).steps
+            r = episode.evaluate(spec, genome, world=world)
             episode_time += time.perf_counter() - t0
+            episode_steps += r.steps
+            if r.steps != len(commands) or replayed != r.fitness:
+                raise RuntimeError(f"the replay did not retrace the evaluation: {len(commands)} steps to "
+                                   f"{replayed!r} ul, the evaluation {r.steps} steps to {r.fitness!r} ul")
     n_setup = 50
     t0 = time.perf_counter()
     for i in range(n_setup):

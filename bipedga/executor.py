@@ -179,7 +179,7 @@ def _batch_one_at_a_time(fn: Callable[..., Any], batch: Sequence[tuple]) -> list
 
 #: Dask tasks per worker thread in one map: enough to balance uneven episodes, few enough
 #: that Dask's per-task overhead (milliseconds) stays small against the evaluations.
-DASK_TASKS_PER_THREAD = 4
+DASK_TASKS_PER_THREAD = 16
 
 
 class DaskExecutor:
