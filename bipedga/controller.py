@@ -139,9 +139,9 @@ class InputBuffer:
     leg's four; monolithic has one network fed [6 joint angles in JOINT_NAMES order, left touch, right touch].
     """
 
-    def __init__(self, a: Architecture) -> None:
+    def __init__(self, a: Architecture, out: np.ndarray | None = None) -> None:
         self.controller = a.controller
-        self.x = np.zeros((a.n_nets, a.n_inputs))
+        self.x = np.zeros((a.n_nets, a.n_inputs)) if out is None else out  # e.g. Network.inputs
 
     def fill(self, angles: np.ndarray, touch: np.ndarray, wo: float = 0.0, wp: float = 0.0,
              fp: np.ndarray | None = None) -> np.ndarray:
@@ -193,8 +193,10 @@ class Network:
         # hidden = f([inputs, 1, own previous hidden, (other leg's previous hidden)] @ w_hidden),
         # outputs = f([hidden, 1] @ w_output).
         blocks = [w_in, w_rec] + ([w_cross] if w_cross is not None else [])
-        self.w_hidden = np.ascontiguousarray(np.concatenate(blocks, axis=1).T)
-        self.w_output = np.ascontiguousarray(w_out.T)
+        # The sigmoid's 1/2, o = tanh(a/2), is folded into the weights: scaling by a power of two
+        # is exact in floating point, so z @ (W/2) is bit for bit (z @ W)/2, one operation less.
+        self.w_hidden = np.ascontiguousarray(np.concatenate(blocks, axis=1).T) * 0.5
+        self.w_output = np.ascontiguousarray(w_out.T) * 0.5
         self.arch = a
         self._z = np.zeros((a.n_nets, n + 1 + h * (2 if a.cross else 1)))
         self._z[:, n] = 1.0
@@ -202,6 +204,8 @@ class Network:
         self._zh[:, h] = 1.0  # the hidden layer's bias neuron
         self._a = np.zeros((a.n_nets, h))  # hidden activations
         self._n = n
+        #: The input slots of the packed vector: an InputBuffer filling this view saves a copy per step.
+        self.inputs = self._z[:, :n]
 
     @property
     def hidden(self) -> np.ndarray:
@@ -215,18 +219,16 @@ class Network:
         """One synchronous update from the (n_nets, n_inputs) inputs; returns 6 outputs in JOINT_NAMES order."""
         n, h = self._n, self.arch.n_hidden
         z = self._z
-        z[:, :n] = x
+        if x is not self.inputs:
+            z[:, :n] = x
         z[:, n + 1 : n + 1 + h] = self._zh[:, :-1]
         if self.arch.cross:
             z[:, n + 1 + h :] = self._zh[::-1, :-1]
-        # In place on kept buffers: the same operations in the same order as
-        # tanh(0.5 * (z @ w)), without the temporaries (a step is dominated by call overheads).
+        # In place on kept buffers, without temporaries: a step is dominated by call overheads.
         a = self._a
         np.matmul(z, self.w_hidden, out=a)
-        a *= 0.5
         np.tanh(a, out=self._zh[:, :-1])
         out = self._zh @ self.w_output
-        out *= 0.5
         return np.tanh(out, out=out).reshape(-1)
 
 

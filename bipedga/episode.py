@@ -101,8 +101,10 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     sense_gain, sense_offset = 2.0 / (hi - lo), -1.0 - 2.0 * lo / (hi - lo)
     motor_gain = 0.5 * (hi - lo)
     motor_offset = lo + motor_gain
-    inputs = ctl.InputBuffer(arch)
+    inputs = ctl.InputBuffer(arch, out=net.inputs)
     touch = np.zeros(2)
+    # Kept buffers for the per-step maps (the same operations in the same order, no temporaries).
+    scaled_buf, target_buf, velocity_buf = np.zeros(6), np.zeros(6), np.zeros(6)
     noisy = noise_rng is not None
     global_sensing = arch.uses_global_sensors
     n_initial = ep.initial_command_steps
@@ -113,28 +115,34 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     dt = spec.physics.time_step
     feet = feet0
     motor = parts.initial
+    yaw = yaw0
     for t in range(n_steps):
         angles = state.angles
         if t < n_initial:
             targets = initial_targets
         else:
-            scaled = angles * sense_gain + sense_offset
+            scaled = np.multiply(angles, sense_gain, out=scaled_buf)
+            scaled += sense_offset
             if noisy:
                 scaled = scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6)
             touch[0] = 1.0 if state.contact[0] else -1.0
             touch[1] = 1.0 if state.contact[1] else -1.0
             if global_sensing:
-                wo = min(abs(yaw_of(state.orientation) - yaw0), max_yaw)
+                wo = min(abs(yaw - yaw0), max_yaw)
                 x = inputs.fill(scaled, touch, wo, state.position[0] - x0, feet[:, 0] - feet0[:, 0])
             else:
                 x = inputs.fill(scaled, touch)
             motor = net.step(x)
-            targets = motor * motor_gain + motor_offset
-        world.drive((kp * (targets - angles)).tolist(), tau)
+            targets = np.multiply(motor, motor_gain, out=target_buf)
+            targets += motor_offset
+        velocity = np.subtract(targets, angles, out=velocity_buf)
+        velocity *= kp
+        world.drive(velocity.tolist(), tau)
         if t in pushes:
             world.apply_push(pushes[t])
         world.step()
         state = world.read(record)
+        yaw = yaw_of(state.orientation)
         if need_feet:
             feet = world.foot_positions()
         if on_step is not None:
@@ -144,7 +152,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             traj["time"][t] = (t + 1) * dt
             traj["waist_position"][t] = state.position
             traj["waist_orientation"][t] = state.orientation
-            traj["yaw"][t] = yaw_of(state.orientation)
+            traj["yaw"][t] = yaw
             traj["joint_angle"][t] = state.angles
             traj["joint_velocity"][t] = state.velocities
             traj["joint_target"][t] = targets
@@ -160,7 +168,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
         if z < min_z:
             reason = FALL
             break
-        if abs(yaw_of(state.orientation) - yaw0) > max_yaw:
+        if abs(yaw - yaw0) > max_yaw:
             reason = TWIST
             break
         if t >= airborne_from and not (state.contact[0] or state.contact[1]):
