@@ -53,7 +53,7 @@ class _CommandLog(World):
         super().drive(target_velocities, max_torque)
 
 
-def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> tuple[float, float, float]:
+def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> tuple[float, float, float, float]:
     """The limit and the full evaluation, timed alternately on the same genomes.
 
     The limit: each genome's evaluation is run once to log its motor commands; the body is then
@@ -61,7 +61,8 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     with no sensors, networks or stop checks. The simulation is deterministic, so the body goes
     through exactly the evaluation's states and contacts, and the difference to the full
     evaluation (world building included) is what bipedga adds.
-    Returns physics steps/s, episode steps/s and the setup (world building) time per evaluation.
+    Returns physics steps/s, episode steps/s, the setup (world building) time per evaluation, and
+    steps/s of the replay with the state read after every step (the floor of any Python loop).
     """
     world = _CommandLog()
     tau = spec.actuator.max_torque
@@ -74,7 +75,7 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     world.commands = None
     drive = super(_CommandLog, world).drive  # the real motor command, without the logging
     physics_steps = episode_steps = 0
-    physics_time = episode_time = 0.0
+    physics_time = episode_time = floor_time = 0.0
     for _ in range(repeats):
         for genome, urdf, commands in logs:
             world.build(spec, urdf)
@@ -85,6 +86,15 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
                 world.step()
             physics_time += time.perf_counter() - t0
             replayed = world.read().position[0] - x0
+            # The same replay with the state read after every step (World.read: joint states, base
+            # pose, contacts), which any closed-loop controller needs: the floor of a Python loop.
+            world.build(spec, urdf)
+            t0 = time.perf_counter()
+            for v in commands:
+                drive(v, tau)
+                world.step()
+                world.read(False)
+            floor_time += time.perf_counter() - t0
             physics_steps += len(commands)
             t0 = time.perf_counter()
             r = episode.evaluate(spec, genome, world=world)
@@ -99,7 +109,7 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
         world.build(spec, logs[i % len(logs)][1])
     setup = (time.perf_counter() - t0) / n_setup
     world.close()
-    return physics_steps / physics_time, episode_steps / episode_time, setup
+    return physics_steps / physics_time, episode_steps / episode_time, setup, physics_steps / floor_time
 
 
 def evolve_evals_per_s(spec: Spec, executor) -> float:
@@ -134,7 +144,7 @@ def main() -> None:
 
     spec = Spec()  # the paper's settings: decoupled controller, 2000 steps
     genomes = bench_genomes(spec)
-    physics, ep_rate, setup = physics_and_episode_steps_per_s(spec, genomes, 1 if q else 5)
+    physics, ep_rate, setup, floor = physics_and_episode_steps_per_s(spec, genomes, 1 if q else 5)
     step_time_2000 = 2000 / ep_rate
 
     # A fixed evolution at the paper's population: random genomes fall early, so this measures
@@ -179,6 +189,8 @@ def main() -> None:
         "dask_vs_local": (dask_rate / rates[2]) if dask_rate else None,
         "setup_fraction": setup / step_time_2000,
         "rss_growth_mb": rss[1] - rss[0],
+        "read_floor_steps_per_s": floor,
+        "read_floor_vs_physics": floor / physics,
         "genomes": len(genomes),
         "cpus": os.cpu_count(),
         "quick": q,
@@ -187,6 +199,7 @@ def main() -> None:
         print(json.dumps(result))
         return
     rows = [("physics steps/s (stepSimulation, logged commands)", physics, ""),
+            ("physics + state read per step (the floor)", floor, f"floor/physics {result['read_floor_vs_physics']:.3f}"),
             ("episode steps/s (full evaluation)", ep_rate, f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
             ("evolve evals/s, 1 worker", rates[1], ""),
             ("evolve evals/s, 2 workers", rates[2], f"speed-up {result['speedup_2_workers']:.2f}x (target >= 1.85)"),

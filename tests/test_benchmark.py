@@ -1,0 +1,31 @@
+"""The throughput benchmark runs and reports consistent figures (its numbers are not judged here:
+speed is measured by `make bench` on an idle machine, not by tests)."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+
+def test_quick_benchmark_reports_every_figure_consistently(repo):
+    res = subprocess.run([sys.executable, str(repo / "benchmarks" / "throughput.py"), "--quick", "--json", "--no-dask"],
+                         capture_output=True, text=True, timeout=300, cwd=repo)
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    rates = ["physics_steps_per_s", "episode_steps_per_s", "evolve_evals_per_s_1_worker",
+             "evolve_evals_per_s_2_workers", "setup_s_per_eval", "rss_mb_after_200", "rss_mb_after_2000",
+             "read_floor_steps_per_s"]
+    ratios = ["episode_vs_physics", "speedup_2_workers", "setup_fraction", "rss_growth_mb", "read_floor_vs_physics"]
+    for key in rates + ratios:
+        assert isinstance(out[key], float) and math.isfinite(out[key]), key
+    for key in rates:
+        assert out[key] > 0, key
+    assert out["evolve_evals_per_s_dask"] is None and out["dask_vs_local"] is None  # --no-dask
+    # The ratios are those of the figures beside them, not measured separately.
+    assert out["episode_vs_physics"] == out["episode_steps_per_s"] / out["physics_steps_per_s"]
+    assert out["speedup_2_workers"] == out["evolve_evals_per_s_2_workers"] / out["evolve_evals_per_s_1_worker"]
+    assert out["rss_growth_mb"] == out["rss_mb_after_2000"] - out["rss_mb_after_200"]
+    assert out["read_floor_vs_physics"] == out["read_floor_steps_per_s"] / out["physics_steps_per_s"]
+    assert out["setup_fraction"] == out["setup_s_per_eval"] / (2000 / out["episode_steps_per_s"])
