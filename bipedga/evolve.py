@@ -52,23 +52,50 @@ def evaluate_population(spec: Spec, genomes: np.ndarray, executor: Executor) -> 
     return evaluate_population_recording(spec, genomes, executor, None)[0]
 
 
+Evaluated = tuple[np.ndarray, dict[int, episode.EpisodeResult]]
+
+
 def evaluate_population_recording(spec: Spec, genomes: np.ndarray, executor: Executor,
-                                  record_from: float | None) -> tuple[np.ndarray, dict[int, episode.EpisodeResult]]:
+                                  record_from: float | None) -> Evaluated:
     """`evaluate_population`, with the trajectory of every genome whose fitness reaches
     `record_from` recorded by the worker that evaluated it: {index in genomes: result}."""
+    return submit_population(spec, genomes, executor, record_from)()
+
+
+def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, record_from: float | None,
+                      expected_steps: np.ndarray | None = None) -> Callable[[], Evaluated]:
+    """Start `evaluate_population_recording` on the executor; the returned function waits for it.
+
+    With `expected_steps` (a guess of each genome's episode length) the longest are sent first,
+    so that a generation does not end with one worker busy on a long episode and the others
+    idle. The order sent changes nothing else: results come back in the order of `genomes`.
+    """
     if len(genomes) == 0:
-        return np.zeros((0, 3)), {}
+        return lambda: (np.zeros((0, 3)), {})
+    order = np.arange(len(genomes)) if expected_steps is None else np.argsort(-expected_steps, kind="stable")
+    sent = genomes[order]
     n = spec.run.chunk_size
-    starts = range(0, len(genomes), n)
+    starts = range(0, len(sent), n)
     if record_from is None:
-        return np.concatenate(executor.map(episode.evaluate_chunk, [(spec, genomes[i : i + n]) for i in starts])), {}
-    chunks = executor.map(episode.evaluate_chunk_recording, [(spec, genomes[i : i + n], record_from) for i in starts])
-    recorded = {i + j: r for i, (_, rec) in zip(starts, chunks) for j, r in rec.items()}
-    return np.concatenate([c[0] for c in chunks]), recorded
+        pending = executor.submit(episode.evaluate_chunk, [(spec, sent[i : i + n]) for i in starts])
+    else:
+        pending = executor.submit(episode.evaluate_chunk_recording, [(spec, sent[i : i + n], record_from) for i in starts])
+
+    def collect() -> Evaluated:
+        chunks = pending.result()
+        if record_from is None:
+            out, recorded = np.concatenate(chunks), {}
+        else:
+            out = np.concatenate([c[0] for c in chunks])
+            recorded = {int(order[i + j]): r for i, (_, rec) in zip(starts, chunks) for j, r in rec.items()}
+        res = np.empty_like(out)
+        res[order] = out
+        return res, recorded
+
+    return collect
 
 
-def _record(spec: Spec, genome: np.ndarray, fitness: float, executor: Executor) -> episode.EpisodeResult:
-    result = executor.map(episode.record_champion, [(spec, genome)])[0]
+def _checked(result: episode.EpisodeResult, fitness: float) -> episode.EpisodeResult:
     if result.fitness != fitness:
         raise BipedgaError(f"determinism broken: champion re-run gave fitness {result.fitness!r}, "
                            f"its evaluation gave {fitness!r}")
@@ -162,39 +189,52 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                  "replicate": replicate, "controller": spec.controller.value}
         writer = store.EvolutionWriter.create(path, attrs, gas.population, length)
     try:
-        start = writer.generations_complete
-        if start > 0:
+        start_at = writer.generations_complete
+        if start_at > 0:
             genomes, fitness, steps, reasons = writer.last_generation()
             champ_genome = genomes[ga.rank(fitness)[0]].copy()
         else:
             genomes = fitness = steps = reasons = champ_genome = None
         best_traj: dict | None = None  # the current champion's trajectory, once recorded
-        for g in range(start, gas.generations):
-            t0 = time.perf_counter()
+
+        def start(g: int, genomes: np.ndarray | None, fitness: np.ndarray | None, steps: np.ndarray | None):
+            """Breed generation g from generation g-1 and send its new genomes to the workers."""
             rng = ga.generation_rng(spec.run.seed, replicate, g)
             if g == 0:
-                genomes = ga.initial_population(rng, gas, length)
-                res = evaluate_population(spec, genomes, executor)
+                first = ga.initial_population(rng, gas, length)
+                return first, None, submit_population(spec, first, executor, None)
+            # Only a new genome at least as fit as the current champion can replace it. A new
+            # genome's episode is guessed to last as long as its longer-lived parent's.
+            best = float(fitness[ga.rank(fitness)[0]])
+            off = ga.next_generation(rng, genomes, fitness, gas)
+            guess = steps[off.parents].max(axis=1)
+            return off.genomes, off.kept, submit_population(spec, off.new, executor, best, guess)
+
+        nxt = start(start_at, genomes, fitness, steps) if start_at < gas.generations else None
+        t0 = time.perf_counter()
+        for g in range(start_at, gas.generations):
+            new_genomes, kept, collect = nxt
+            res, rec = collect()
+            if kept is None:
                 fitness, steps, reasons = res[:, 0], res[:, 1].astype(np.int32), res[:, 2].astype(np.int8)
-                n_eval = len(genomes)
                 found = {}
             else:
-                # Only a new genome at least as fit as the current champion can replace it.
-                best = float(fitness[ga.rank(fitness)[0]])
-                off = ga.next_generation(rng, genomes, fitness, gas)
-                res, rec = evaluate_population_recording(spec, off.new, executor, best)
-                found = {len(off.kept) + i: r for i, r in rec.items()}
-                fitness = np.concatenate([fitness[off.kept], res[:, 0]])
-                steps = np.concatenate([steps[off.kept], res[:, 1].astype(np.int32)])
-                reasons = np.concatenate([reasons[off.kept], res[:, 2].astype(np.int8)])
-                genomes = off.genomes
-                n_eval = off.n_new
+                found = {len(kept) + i: r for i, r in rec.items()}
+                fitness = np.concatenate([fitness[kept], res[:, 0]])
+                steps = np.concatenate([steps[kept], res[:, 1].astype(np.int32)])
+                reasons = np.concatenate([reasons[kept], res[:, 2].astype(np.int8)])
+            genomes, n_eval = new_genomes, len(res)
             champ = int(ga.rank(fitness)[0])
             changed = champ_genome is None or not np.array_equal(genomes[champ], champ_genome)
             # A resumed run has not recorded its current champion yet; "all" needs its trajectory,
             # but best.h5 already holds that champion, found in an earlier generation.
-            if changed or (mode == "all" and best_traj is None):
-                result = found[champ] if champ in found else _record(spec, genomes[champ], float(fitness[champ]), executor)
+            need = changed or (mode == "all" and best_traj is None)
+            recording = executor.submit(episode.record_champion, [(spec, genomes[champ])]) if need and champ not in found else None
+            # The next generation depends only on this one's genomes and fitness: its evaluations start
+            # now, so the workers are busy while this generation's champion is recorded and it is written.
+            nxt = start(g + 1, genomes, fitness, steps) if g + 1 < gas.generations else None
+            if need:
+                result = found[champ] if recording is None else _checked(recording.result()[0], float(fitness[champ]))
                 best_traj = result.trajectory
                 if changed:
                     store.write_champion(rep_dir / "best.h5", _champion_file(spec, replicate, g, genomes[champ], result))
@@ -202,8 +242,10 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             champ_genome = genomes[champ].copy()
             writer.append(g, genomes, fitness, steps, reasons, champ, traj)
             if progress is not None:
+                now = time.perf_counter()
                 progress(GenerationStatus(replicate, spec.run.replicates, g, gas.generations, float(fitness[champ]),
-                                          float(np.mean(fitness)), n_eval, time.perf_counter() - t0))
+                                          float(np.mean(fitness)), n_eval, now - t0))
+                t0 = now
         writer.set_status("complete")
     except KeyboardInterrupt:
         writer.abandon("interrupted")

@@ -15,7 +15,7 @@ import os
 import signal
 import threading
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import CancelledError, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from multiprocessing import resource_tracker
@@ -25,11 +25,26 @@ from bipedga.errors import BipedgaError
 from bipedga.spec import RunSpec
 
 
+class Pending(Protocol):
+    def result(self) -> list[Any]: ...
+
+
 class Executor(Protocol):
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]: ...
+    def submit(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> Pending: ...
     def close(self) -> None: ...
     @property
     def description(self) -> str: ...
+
+
+class _Deferred:
+    """A batch that runs when its result is asked for."""
+
+    def __init__(self, run: Callable[[], list[Any]]) -> None:
+        self._run = run
+
+    def result(self) -> list[Any]:
+        return self._run()
 
 
 class InlineExecutor:
@@ -39,6 +54,10 @@ class InlineExecutor:
 
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
         return [fn(*t) for t in tasks]
+
+    def submit(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> _Deferred:
+        """`map`, started later: here, when the result is asked for."""
+        return _Deferred(lambda: self.map(fn, tasks))
 
     def close(self) -> None:
         pass
@@ -140,21 +159,41 @@ class LocalExecutor:
             p.join()
 
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
+        return self.submit(fn, tasks).result()
+
+    def submit(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> _PoolBatch:
+        """Queue the tasks on the workers now; `result()` waits for them (and redoes the batch if
+        a worker died meanwhile). Several batches may be in flight; they run in submission order."""
+        return _PoolBatch(self, fn, tasks)
+
+    def _queue(self, batch: _PoolBatch) -> None:
+        batch.pool = self._ensure_pool()
+        try:
+            batch.futures = [batch.pool.submit(batch.fn, *t) for t in batch.tasks]
+        except BrokenProcessPool:
+            batch.futures = []  # found broken while queueing: result() rebuilds the pool and queues again
+
+    def _collect(self, batch: _PoolBatch) -> list[Any]:
         failures = 0
         while True:
-            pool = self._ensure_pool()
             try:
-                futures = [pool.submit(fn, *t) for t in tasks]
-                results = [f.result() for f in futures]
-                self._pool_tasks += len(tasks)
+                if len(batch.futures) != len(batch.tasks):
+                    raise BrokenProcessPool("the pool broke while the batch was queued")
+                results = [f.result() for f in batch.futures]
+                self._pool_tasks += len(batch.tasks)
                 return results
-            except BrokenProcessPool:
-                self._discard_pool()
-                failures += 1
-                self.restarts += 1
+            except (BrokenProcessPool, CancelledError) as exc:
+                # A batch queued on a pool that another batch's failure has since replaced was
+                # cancelled or broken with it: queue it again, without counting a failure of its own.
+                if batch.pool is self._pool:
+                    self._discard_pool()
+                    if isinstance(exc, BrokenProcessPool):
+                        failures += 1
+                        self.restarts += 1
                 if failures > self.max_restarts:
                     raise BipedgaError(f"worker processes died {failures} times in a row on the same evaluations; giving up "
                                        "(finished generations are saved; resume the run when the cause is fixed)") from None
+                self._queue(batch)
             except BaseException:
                 # Ctrl-C, or an error raised inside a task: the batch is abandoned, so stop its workers now.
                 self._discard_pool()
@@ -164,6 +203,19 @@ class LocalExecutor:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
+
+
+class _PoolBatch:
+    """One submitted batch of a LocalExecutor."""
+
+    def __init__(self, executor: LocalExecutor, fn: Callable[..., Any], tasks: Sequence[tuple]) -> None:
+        self.executor, self.fn, self.tasks = executor, fn, list(tasks)
+        self.pool: ProcessPoolExecutor | None = None
+        self.futures: list = []
+        executor._queue(self)
+
+    def result(self) -> list[Any]:
+        return self.executor._collect(self)
 
 
 _EVALUATION_LOCK = threading.Lock()
@@ -215,15 +267,22 @@ class DaskExecutor:
             self.description = f"local Dask cluster of {n} worker{'s' if n != 1 else ''} on 127.0.0.1"
 
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
-        from dask.distributed import KilledWorker
+        return self.submit(fn, tasks).result()
 
+    def submit(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> _DaskBatch:
+        """Send the tasks to the cluster now; `result()` gathers them in order."""
         # Consecutive tasks are grouped so that each worker thread gets a few Dask tasks per map;
         # results come back in the order of `tasks` whatever the grouping.
         threads = max(1, sum(self._client.nthreads().values()))
         size = max(1, math.ceil(len(tasks) / (threads * DASK_TASKS_PER_THREAD)))
         batches = [list(tasks[i : i + size]) for i in range(0, len(tasks), size)]
         # pure=False: the same task sent twice (a resumed run) must run, not hit a cache.
-        futures = [self._client.submit(_batch_one_at_a_time, fn, b, pure=False, retries=self.retries) for b in batches]
+        return _DaskBatch(self, [self._client.submit(_batch_one_at_a_time, fn, b, pure=False, retries=self.retries)
+                                 for b in batches])
+
+    def _gather(self, futures: list) -> list[Any]:
+        from dask.distributed import KilledWorker
+
         try:
             return [r for batch in self._client.gather(futures) for r in batch]
         except KilledWorker as exc:
@@ -240,6 +299,16 @@ class DaskExecutor:
         self._client.close()
         if self._cluster is not None:
             self._cluster.close()
+
+
+class _DaskBatch:
+    """One submitted batch of a DaskExecutor."""
+
+    def __init__(self, executor: DaskExecutor, futures: list) -> None:
+        self.executor, self.futures = executor, futures
+
+    def result(self) -> list[Any]:
+        return self.executor._gather(self.futures)
 
 
 def make_executor(run: RunSpec) -> Executor:

@@ -50,6 +50,7 @@ class Offspring:
     genomes: np.ndarray  # (P, L)
     kept: np.ndarray  # (n_keep,) indices into the previous generation of the kept genomes
     n_new: int
+    parents: np.ndarray | None = None  # (n_new, 2) each new genome's parents, indices into the previous generation
 
     @property
     def new(self) -> np.ndarray:
@@ -66,16 +67,21 @@ def next_generation(rng: np.random.Generator, genomes: np.ndarray, fitness: np.n
     parents, parent_fit = genomes[kept], np.asarray(fitness)[kept]
 
     children = np.empty((ga.n_crossover, length))
+    lineage = np.empty((ga.n_crossover + ga.n_mutants, 2), dtype=np.int64)  # indices into `parents`
     for k in range(0, ga.n_crossover, 2):
-        a, b = parents[tournament(rng, parent_fit, ga.tournament_size, 2)]
+        pair = tournament(rng, parent_fit, ga.tournament_size, 2)
+        a, b = parents[pair]
         cut = int(rng.integers(1, length)) if length > 1 else 0
         children[k] = np.r_[a[:cut], b[cut:]]
         children[k + 1] = np.r_[b[:cut], a[cut:]]
+        lineage[k] = lineage[k + 1] = pair
     if ga.mutate_crossover_children:
         children = mutate(rng, children, ga)
-    mutants = mutate(rng, parents[tournament(rng, parent_fit, ga.tournament_size, ga.n_mutants)], ga)
+    chosen = tournament(rng, parent_fit, ga.tournament_size, ga.n_mutants)
+    mutants = mutate(rng, parents[chosen], ga)
+    lineage[ga.n_crossover :] = chosen[:, None]
     new = np.concatenate([parents, children, mutants])
-    return Offspring(new, kept, ga.n_crossover + ga.n_mutants)
+    return Offspring(new, kept, ga.n_crossover + ga.n_mutants, kept[lineage])
 
 
 def mutate(rng: np.random.Generator, genomes: np.ndarray, ga: GASpec) -> np.ndarray:

@@ -17,7 +17,7 @@ import typer.main
 import bipedga
 from bipedga import episode, store
 from bipedga.cli import app
-from bipedga.evolve import evaluate_population, evolve, prepare_run_dir
+from bipedga.evolve import evaluate_population, evolve, prepare_run_dir, submit_population
 from bipedga.executor import InlineExecutor, LocalExecutor
 from bipedga.spec import load_spec, spec_from_text
 
@@ -201,6 +201,36 @@ def test_worker_death_is_survived_with_identical_results(tmp_path, make_spec, ra
         ex.close()
     assert ex.restarts == 1 and os.path.exists(marker)
     assert np.array_equal(np.concatenate(out), episode.evaluate_chunk(spec, genomes))
+
+
+def test_batches_in_flight_survive_a_worker_death_in_an_earlier_one(tmp_path, make_spec, random_genome):
+    """Two batches submitted before either is collected: the first kills its worker, which breaks
+    the pool under the second too; both still return exactly the results of a plain evaluation."""
+    spec = make_spec(episode={"steps": 60})
+    genomes = np.array([random_genome(seed=s) for s in range(6)])
+    marker = str(tmp_path / "died")
+    ex = LocalExecutor(2)
+    try:
+        first = ex.submit(die_once_then_evaluate, [(marker, spec, genomes[:2]), (marker, spec, genomes[2:4])])
+        second = ex.submit(episode.evaluate_chunk, [(spec, genomes[4:5]), (spec, genomes[5:])])
+        out_first, out_second = first.result(), second.result()
+    finally:
+        ex.close()
+    assert ex.restarts == 1 and os.path.exists(marker)
+    assert np.array_equal(np.concatenate(out_first), episode.evaluate_chunk(spec, genomes[:4]))
+    assert np.array_equal(np.concatenate(out_second), episode.evaluate_chunk(spec, genomes[4:]))
+
+
+def test_longest_first_sending_changes_no_result(make_spec, random_genome):
+    spec = make_spec(episode={"steps": 120}, run={"chunk_size": 2})
+    genomes = np.array([random_genome(seed=s) for s in range(7)])
+    plain = episode.evaluate_chunk(spec, genomes)
+    threshold = float(np.median(plain[:, 0]))
+    guess = np.array([5, 120, 7, 120, 1, 60, 30])  # sent as 1, 3, 5, 6, 2, 0, 4
+    res, recorded = submit_population(spec, genomes, InlineExecutor(), threshold, guess)()
+    assert np.array_equal(res, plain)
+    assert sorted(recorded) == list(np.flatnonzero(plain[:, 0] >= threshold))
+    assert all(r.fitness == plain[i, 0] for i, r in recorded.items())
 
 
 def test_inline_executor_gives_the_same_population_results(make_spec, random_genome):

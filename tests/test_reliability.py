@@ -506,7 +506,10 @@ def test_existing_run_directory_is_left_alone(tmp_path, bipedga_exe, spec_file, 
     assert snapshot(reference) == before
 
 
-def test_a_running_run_is_neither_resumed_nor_overwritten(tmp_path, bipedga_exe, spec_file):
+def test_a_running_run_is_neither_resumed_nor_overwritten(tmp_path, bipedga_exe):
+    # Long enough to be still on replicate 0 while the two refusals are tried; killed at the end.
+    spec_file = tmp_path / "long.yaml"
+    spec_file.write_text(SPEC.replace("generations: 8", "generations: 5000"))
     run_dir = tmp_path / "run"
     rep0 = run_dir / "replicate-00" / "evolution.h5"
     proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir)
