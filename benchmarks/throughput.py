@@ -151,21 +151,26 @@ def main() -> None:
     # the whole pipeline (GA, hand-offs, champion re-runs, HDF5) as the first generations of a run see it.
     evo = parse_spec({"name": "bench", "ga": {"population": 40 if q else 200, "generations": 2 if q else 4},
                       "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
-    rates = {}
-    for n in (1, 2):
-        ex = LocalExecutor(n)
-        ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * n)  # start the workers outside the timing
-        rates[n] = evolve_evals_per_s(evo.with_overrides(run={"workers": n}), ex)
-        ex.close()
-    dask_rate = None
+    # The three executors are timed in turn, three rounds (one with --quick), and each figure is
+    # the median of its rounds: a run of a few seconds varies by several per cent on its own.
+    executors = {1: LocalExecutor(1), 2: LocalExecutor(2)}
+    specs = {1: evo.with_overrides(run={"workers": 1}), 2: evo.with_overrides(run={"workers": 2})}
     if not args.no_dask:
         try:
-            ex = DaskExecutor(None, 2)
-            ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * 2)
-            dask_rate = evolve_evals_per_s(evo.with_overrides(run={"workers": 2, "executor": "dask"}), ex)
-            ex.close()
+            executors["dask"] = DaskExecutor(None, 2)
+            specs["dask"] = evo.with_overrides(run={"workers": 2, "executor": "dask"})
         except Exception as exc:  # the extra may be missing; say so rather than fail
             print(f"dask: not measured ({exc})", file=sys.stderr)
+    for key, ex in executors.items():  # start the workers outside the timing
+        ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * (1 if key == 1 else 2))
+    rounds: dict = {key: [] for key in executors}
+    for _ in range(1 if q else 3):
+        for key, ex in executors.items():
+            rounds[key].append(evolve_evals_per_s(specs[key], ex))
+    for ex in executors.values():
+        ex.close()
+    rates = {key: float(np.median(r)) for key, r in rounds.items()}
+    dask_rate = rates.get("dask")
 
     # Memory after 200 and 2000 evaluations of short episodes: world building, not stepping,
     # is what could leak, and short episodes keep the measurement to seconds.
