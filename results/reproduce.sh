@@ -1,17 +1,26 @@
 #!/usr/bin/env bash
-# How everything in results/ was made (about 1.5 hours on 2 cores). Run from the repository root.
+# How everything in results/ was made (about 4 hours of 2 cores in all). Run from the repository root.
+# `resume --generations N` extends a finished run bit for bit as if N had been asked for from the start.
 set -euo pipefail
 B=.venv/bin/bipedga
-for c in decoupled global_sensing monolithic both_sides coupled; do
-  $B evolve experiments/reproduction/$c.yaml --out results/$c --overwrite
+for c in decoupled global_sensing monolithic both_sides coupled decoupled_rear_foot; do
+  $B evolve experiments/reproduction/$c.yaml --out results/$c --overwrite   # 100 x 40
+done
+# The main conditions and the rear-foot control, then the controls listed, extended to 100 generations.
+for c in decoupled global_sensing decoupled_rear_foot monolithic coupled; do
+  $B resume results/$c --generations 100
 done
 # The paper's table, the statistics across conditions, and the figures of each condition.
-$B report results/decoupled results/global_sensing results/monolithic results/both_sides results/coupled --paper --out results
-$B compare results/decoupled results/global_sensing results/monolithic results/both_sides results/coupled --out results
-for c in decoupled global_sensing monolithic both_sides coupled; do
+ALL="results/decoupled results/global_sensing results/monolithic results/both_sides results/coupled results/decoupled_rear_foot"
+$B report $ALL --paper --out results
+$B compare $ALL --out results
+for c in decoupled global_sensing monolithic both_sides coupled decoupled_rear_foot; do
   $B plot results/$c --out results/$c/figures --steps 5000
 done
-# Robustness of one champion per main condition that survives 5000 undisturbed steps (the best
-# champions fall, so they survive nothing): global_sensing replicate 0 and decoupled replicate 1.
-$B robustness results/global_sensing/replicate-00/best.h5 --trials 5 --out results/global_sensing/robustness-replicate-00
-$B robustness results/decoupled/replicate-01/best.h5 --trials 5 --out results/decoupled/robustness-replicate-01
+# Robustness of the one champion per main condition that survives 5000 undisturbed steps
+# (the others fall, so they survive nothing).
+$B robustness results/global_sensing/replicate-04/best.h5 --trials 5 --out results/global_sensing/robustness-replicate-04
+$B robustness results/decoupled/replicate-05/best.h5 --trials 5 --out results/decoupled/robustness-replicate-05
+# What the body and the networks can do at all (results/README.md).
+.venv/bin/python results/open_loop_sinusoids.py 20 30 45 > results/open_loop.txt
+.venv/bin/python results/intrinsic_oscillation.py > results/intrinsic_oscillation.txt

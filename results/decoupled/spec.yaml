@@ -44,7 +44,7 @@ episode:
   airborne_check_from: 10
 ga:
   population: 100
-  generations: 40
+  generations: 100
   keep_fraction: 0.5
   crossover_fraction: 0.25
   tournament_size: 3
