@@ -6,8 +6,8 @@ B=.venv/bin/bipedga
 for c in decoupled global_sensing monolithic both_sides coupled decoupled_rear_foot; do
   $B evolve experiments/reproduction/$c.yaml --out results/$c --overwrite   # 100 x 40
 done
-# The main conditions and the rear-foot control, then the controls listed, extended to 100 generations.
-for c in decoupled global_sensing decoupled_rear_foot monolithic coupled; do
+# Every condition extended to 100 generations.
+for c in decoupled global_sensing decoupled_rear_foot monolithic coupled both_sides; do
   $B resume results/$c --generations 100
 done
 # The paper's table, the statistics across conditions, and the figures of each condition.

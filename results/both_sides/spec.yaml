@@ -42,9 +42,10 @@ episode:
   max_yaw: 0.9
   fall_height: null
   airborne_check_from: 10
+  fitness: waist
 ga:
   population: 100
-  generations: 40
+  generations: 100
   keep_fraction: 0.5
   crossover_fraction: 0.25
   tournament_size: 3
