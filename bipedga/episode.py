@@ -209,14 +209,17 @@ def evaluate_chunk_recording(spec: Spec, genomes: np.ndarray, record_from: float
     stop reason). Returns the chunk's (n, 3) results and {index in chunk: recorded result}.
     """
     out = evaluate_chunk(spec, genomes)
-    recorded = {}
-    for i in np.flatnonzero(out[:, 0] >= record_from):
-        r = evaluate(spec, genomes[i], record=True)
-        if (r.fitness, r.steps, r.stop_reason) != (out[i, 0], out[i, 1], out[i, 2]):
-            raise BipedgaError(f"determinism broken: a recorded re-run gave fitness {r.fitness!r}, "
-                               f"its evaluation gave {out[i, 0]!r}")
-        recorded[int(i)] = r
-    return out, recorded
+    return out, {int(i): check_rerun(evaluate(spec, genomes[i], record=True), *out[i])
+                 for i in np.flatnonzero(out[:, 0] >= record_from)}
+
+
+def check_rerun(result: EpisodeResult, fitness: float, steps: int, stop_reason: int) -> EpisodeResult:
+    """`result`, a re-run of an evaluation that gave these figures; BipedgaError unless it gave them too."""
+    if (result.fitness, result.steps, result.stop_reason) != (fitness, steps, stop_reason):
+        raise BipedgaError(f"determinism broken: a re-run gave fitness {result.fitness!r} after {result.steps} steps "
+                           f"({result.stop_name}), its evaluation {float(fitness)!r} after {int(steps)} steps "
+                           f"({STOP_REASONS[int(stop_reason)]})")
+    return result
 
 
 def record_champion(spec: Spec, genome: np.ndarray, steps: int | None = None) -> EpisodeResult:
@@ -224,4 +227,5 @@ def record_champion(spec: Spec, genome: np.ndarray, steps: int | None = None) ->
     return evaluate(spec, genome, record=True, steps=steps)
 
 
-__all__ = ["JOINT_NAMES", "STOP_REASONS", "EpisodeResult", "Disturbance", "evaluate", "evaluate_chunk", "evaluate_chunk_recording", "record_champion"]
+__all__ = ["JOINT_NAMES", "STOP_REASONS", "EpisodeResult", "Disturbance", "evaluate", "evaluate_chunk",
+           "evaluate_chunk_recording", "check_rerun", "record_champion"]

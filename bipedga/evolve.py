@@ -49,22 +49,17 @@ def replicate_dir(run_dir: Path, replicate: int) -> Path:
 
 def evaluate_population(spec: Spec, genomes: np.ndarray, executor: Executor) -> np.ndarray:
     """(n, 3) fitness, steps, stop reason for every genome, in order."""
-    return evaluate_population_recording(spec, genomes, executor, None)[0]
+    return submit_population(spec, genomes, executor, None)()[0]
 
 
 Evaluated = tuple[np.ndarray, dict[int, episode.EpisodeResult]]
 
 
-def evaluate_population_recording(spec: Spec, genomes: np.ndarray, executor: Executor,
-                                  record_from: float | None) -> Evaluated:
-    """`evaluate_population`, with the trajectory of every genome whose fitness reaches
-    `record_from` recorded by the worker that evaluated it: {index in genomes: result}."""
-    return submit_population(spec, genomes, executor, record_from)()
-
-
 def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, record_from: float | None,
                       expected_steps: np.ndarray | None = None) -> Callable[[], Evaluated]:
-    """Start `evaluate_population_recording` on the executor; the returned function waits for it.
+    """Start evaluating `genomes` on the executor; the returned function waits and gives their
+    (n, 3) fitness, steps and stop reasons, and the trajectory of every genome whose fitness
+    reaches `record_from`, recorded by the worker that evaluated it: {index in genomes: result}.
 
     With `expected_steps` (a guess of each genome's episode length) the longest are sent first,
     so that a generation does not end with one worker busy on a long episode and the others
@@ -93,13 +88,6 @@ def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, recor
         return res, recorded
 
     return collect
-
-
-def _checked(result: episode.EpisodeResult, fitness: float) -> episode.EpisodeResult:
-    if result.fitness != fitness:
-        raise BipedgaError(f"determinism broken: champion re-run gave fitness {result.fitness!r}, "
-                           f"its evaluation gave {fitness!r}")
-    return result
 
 
 def _champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarray,
@@ -144,7 +132,7 @@ def _check_stored_spec(path: Path, attrs: dict, spec: Spec) -> None:
     diff = None
     if "spec" in attrs:
         stored = spec_from_text(str(attrs["spec"]), source=str(path))
-        diff = spec_difference(stored, spec, ignore=EXECUTION_FIELDS | EXTENSIBLE_FIELDS | {"name", "run.replicates"})
+        diff = spec_difference(stored, spec, ignore=EXECUTION_FIELDS | EXTENSIBLE_FIELDS | {"name"})
         if diff is None:
             return
     raise BipedgaError(f"{path}: this replicate was evolved with a different spec ({diff or f'hash {stored_hash}, now {spec.science_hash()}'}); "
@@ -234,7 +222,10 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             # now, so the workers are busy while this generation's champion is recorded and it is written.
             nxt = start(g + 1, genomes, fitness, steps) if g + 1 < gas.generations else None
             if need:
-                result = found[champ] if recording is None else _checked(recording.result()[0], float(fitness[champ]))
+                if recording is None:
+                    result = found[champ]
+                else:
+                    result = episode.check_rerun(recording.result()[0], fitness[champ], steps[champ], reasons[champ])
                 best_traj = result.trajectory
                 if changed:
                     store.write_champion(rep_dir / "best.h5", _champion_file(spec, replicate, g, genomes[champ], result))

@@ -105,9 +105,10 @@ class World:
         ph = spec.physics
         if self.ground >= 0 and not visual_ground and not self._decorated and self._removed < RESET_EVERY:
             # The last episode's biped is removed and the plane kept: resetSimulation and a new
-            # plane cost 1.2 ms, three times the loading of the biped. A removed body leaves no contact manifold or
-            # constraint behind, and overlapping pairs are sorted (deterministicOverlappingPairs),
-            # so the new biped sees the same world as after a reset; tests check this bit for bit.
+            # plane cost 1.2 ms, three times the loading of the biped. A removed body leaves no
+            # contact manifold or constraint behind, and overlapping pairs are sorted
+            # (deterministicOverlappingPairs), so the new biped sees the same world as after a
+            # reset; tests check this bit for bit.
             pb.removeBody(self.robot, physicsClientId=c)
             self._removed += 1
         else:

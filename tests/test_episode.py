@@ -421,3 +421,12 @@ def test_chunk_recording_records_exactly_the_genomes_reaching_the_threshold(refe
     for i, r in recorded.items():
         again = episode.record_champion(spec, genomes[i])
         assert r.fitness == plain[i, 0] and same_trajectory(r.trajectory, again.trajectory)
+
+
+def test_a_rerun_that_differs_in_any_figure_is_refused(reference):
+    spec, g, ref = reference
+    assert episode.check_rerun(ref, ref.fitness, ref.steps, ref.stop_reason) is ref
+    for figures in [(ref.fitness + 1e-12, ref.steps, ref.stop_reason), (ref.fitness, ref.steps - 1, ref.stop_reason),
+                    (ref.fitness, ref.steps, (ref.stop_reason + 1) % len(episode.STOP_REASONS))]:
+        with pytest.raises(BipedgaError, match="determinism broken"):
+            episode.check_rerun(ref, *figures)
