@@ -41,10 +41,10 @@ def bench_genomes(spec: Spec) -> list[np.ndarray]:
 
 
 class _CommandLog(World):
-    """A world that remembers the motor commands an evaluation sends."""
+    """A world that remembers the motor commands an evaluation sends (its episodes run the Python loop)."""
 
     def __init__(self) -> None:
-        super().__init__()
+        super().__init__(compiled_loop=False)
         self.commands: list[list[float]] | None = None  # logging only while a list is set
 
     def drive(self, target_velocities: list[float], max_torque: float) -> None:
@@ -53,7 +53,7 @@ class _CommandLog(World):
         super().drive(target_velocities, max_torque)
 
 
-def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> tuple[float, float, float, float]:
+def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> dict[str, float]:
     """The limit and the full evaluation, timed alternately on the same genomes.
 
     The limit: each genome's evaluation is run once to log its motor commands; the body is then
@@ -61,55 +61,60 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     with no sensors, networks or stop checks. The simulation is deterministic, so the body goes
     through exactly the evaluation's states and contacts, and the difference to the full
     evaluation (world building included) is what bipedga adds.
-    Returns physics steps/s, episode steps/s, the setup (world building) time per evaluation, and
-    steps/s of the replay with the state read after every step (the floor of any Python loop).
+    Returns steps/s of the limit ("physics"), of full evaluations with the compiled loop
+    ("episode", what evolution runs) and with the Python loop ("python_loop", its reference), of
+    the replay with World.read after every step ("floor", the floor of any Python loop), and the
+    setup (world building) time per evaluation ("setup", s).
     """
-    world = _CommandLog()
+    log = _CommandLog()  # its episodes run the Python loop, which is where commands can be logged
+    world = World()
     tau = spec.actuator.max_torque
     logs = []
     for genome in genomes:
-        world.commands = []
-        episode.evaluate(spec, genome, world=world)
+        log.commands = []
+        episode.evaluate(spec, genome, world=log)
         parts = split_genome(genome, spec.controller)
-        logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau), world.commands))
-    world.commands = None
-    drive = super(_CommandLog, world).drive  # the real motor command, without the logging
-    physics_steps = episode_steps = 0
-    physics_time = episode_time = floor_time = 0.0
+        logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau), log.commands))
+    log.commands = None
+    steps = 0
+    times = dict.fromkeys(("physics", "floor", "episode", "python_loop"), 0.0)
     for _ in range(repeats):
         for genome, urdf, commands in logs:
             world.build(spec, urdf)
             x0 = world.read().position[0]
             t0 = time.perf_counter()
             for v in commands:
-                drive(v, tau)
+                world.drive(v, tau)
                 world.step()
-            physics_time += time.perf_counter() - t0
+            times["physics"] += time.perf_counter() - t0
             replayed = world.read().position[0] - x0
             # The same replay with the state read after every step (World.read: joint states, base
             # pose, contacts), which any closed-loop controller needs: the floor of a Python loop.
             world.build(spec, urdf)
             t0 = time.perf_counter()
             for v in commands:
-                drive(v, tau)
+                world.drive(v, tau)
                 world.step()
                 world.read(False)
-            floor_time += time.perf_counter() - t0
-            physics_steps += len(commands)
-            t0 = time.perf_counter()
-            r = episode.evaluate(spec, genome, world=world)
-            episode_time += time.perf_counter() - t0
-            episode_steps += r.steps
-            if r.steps != len(commands) or replayed != r.fitness:
-                raise RuntimeError(f"the replay did not retrace the evaluation: {len(commands)} steps to "
-                                   f"{replayed!r} ul, the evaluation {r.steps} steps to {r.fitness!r} ul")
+            times["floor"] += time.perf_counter() - t0
+            steps += len(commands)
+            for key, w in (("episode", world), ("python_loop", log)):
+                t0 = time.perf_counter()
+                r = episode.evaluate(spec, genome, world=w)
+                times[key] += time.perf_counter() - t0
+                if r.steps != len(commands) or replayed != r.fitness:
+                    raise RuntimeError(f"the replay did not retrace the evaluation ({key}): {len(commands)} steps to "
+                                       f"{replayed!r} ul, the evaluation {r.steps} steps to {r.fitness!r} ul")
     n_setup = 50
     t0 = time.perf_counter()
     for i in range(n_setup):
         world.build(spec, logs[i % len(logs)][1])
     setup = (time.perf_counter() - t0) / n_setup
+    compiled = world.native_client() is not None
     world.close()
-    return physics_steps / physics_time, episode_steps / episode_time, setup, physics_steps / floor_time
+    log.close()
+    rates = {key: steps / t for key, t in times.items()}
+    return rates | {"setup": setup, "compiled": compiled}
 
 
 def evolve_evals_per_s(spec: Spec, executor) -> float:
@@ -144,7 +149,8 @@ def main() -> None:
 
     spec = Spec()  # the paper's settings: decoupled controller, 2000 steps
     genomes = bench_genomes(spec)
-    physics, ep_rate, setup, floor = physics_and_episode_steps_per_s(spec, genomes, 1 if q else 5)
+    loops = physics_and_episode_steps_per_s(spec, genomes, 1 if q else 5)
+    physics, ep_rate, setup, floor = loops["physics"], loops["episode"], loops["setup"], loops["floor"]
     step_time_2000 = 2000 / ep_rate
 
     # A fixed evolution at the paper's population: random genomes fall early, so this measures
@@ -196,6 +202,9 @@ def main() -> None:
         "rss_growth_mb": rss[1] - rss[0],
         "read_floor_steps_per_s": floor,
         "read_floor_vs_physics": floor / physics,
+        "python_loop_steps_per_s": loops["python_loop"],
+        "python_loop_vs_physics": loops["python_loop"] / physics,
+        "compiled_loop": loops["compiled"],
         "genomes": len(genomes),
         "cpus": os.cpu_count(),
         "quick": q,
@@ -205,7 +214,9 @@ def main() -> None:
         return
     rows = [("physics steps/s (stepSimulation, logged commands)", physics, ""),
             ("physics + state read per step (the floor)", floor, f"floor/physics {result['read_floor_vs_physics']:.3f}"),
-            ("episode steps/s (full evaluation)", ep_rate, f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
+            ("episode steps/s, Python loop (the reference)", loops["python_loop"], f"python/physics {result['python_loop_vs_physics']:.3f}"),
+            ("episode steps/s (full evaluation)" + ("" if loops["compiled"] else ", NOT COMPILED"), ep_rate,
+             f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
             ("evolve evals/s, 1 worker", rates[1], ""),
             ("evolve evals/s, 2 workers", rates[2], f"speed-up {result['speedup_2_workers']:.2f}x (target >= 1.85)"),
             ("evolve evals/s, Dask local cluster (2)", dask_rate or float("nan"),

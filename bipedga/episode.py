@@ -15,7 +15,7 @@ import numpy as np
 from bipedga import controller as ctl
 from bipedga.body import JOINT_NAMES, build_urdf, joint_ranges, morphology_from_genes
 from bipedga.errors import BipedgaError
-from bipedga.sim import World, process_world
+from bipedga.sim import LOOP, World, process_world
 from bipedga.spec import Spec
 
 STOP_REASONS: tuple[str, ...] = ("completed", "fall", "twist", "airborne", "unstable")
@@ -49,6 +49,10 @@ class EpisodeResult:
     @property
     def stop_name(self) -> str:
         return STOP_REASONS[self.stop_reason]
+
+
+_INPUT_LAYOUT = {ctl.Controller.decoupled: 0, ctl.Controller.coupled: 0, ctl.Controller.global_sensing: 1,
+                 ctl.Controller.both_sides: 2, ctl.Controller.monolithic: 3}  # how _loop.c fills the inputs (ARCH_*)
 
 
 def yaw_of(q: tuple[float, float, float, float]) -> float:
@@ -87,20 +91,39 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     noise_rng = np.random.default_rng(disturbance.seed) if disturbance is not None and disturbance.sensor_noise else None
     pushes = disturbance.pushes if disturbance is not None else {}
 
-    state = world.read(record)
-    x0 = state.position[0]
-    yaw0 = yaw_of(state.orientation)
-    need_feet = arch.uses_global_sensors or record
-    rear_foot = ep.fitness == "rear_foot"
-    feet0 = world.foot_positions() if need_feet or rear_foot else None
-    traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
-    hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
-
     # The sensor and motor maps are linear; precomputed so a step costs few small-array operations.
     lo, hi = ranges[:, 0], ranges[:, 1]
     sense_gain, sense_offset = 2.0 / (hi - lo), -1.0 - 2.0 * lo / (hi - lo)
     motor_gain = 0.5 * (hi - lo)
     motor_offset = lo + motor_gain
+    rear_foot = ep.fitness == "rear_foot"
+
+    # Evaluations that record nothing and see no disturbance, nearly all of evolution's, run the
+    # same loop compiled (bipedga/_loop.c) when it was built; the loop below is its reference.
+    client = world.native_client() if not record and disturbance is None and on_step is None and n_steps > 0 else None
+    if client is not None:
+        steps_run, reason, x0, x_end, feet0, feet_end = LOOP.run(
+            client, world.robot, world.ground, tuple(world.joints), tuple(world.dofs), tuple(world.feet),
+            _INPUT_LAYOUT[arch.controller], arch.n_nets, arch.n_inputs, arch.n_hidden, arch.cross,
+            net.w_hidden, net.w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
+            kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
+            arch.uses_global_sensors or rear_foot)
+        if reason == UNSTABLE:
+            fitness = 0.0
+        elif rear_foot:
+            fitness = float(np.min(np.array(feet_end) - np.array(feet0)))
+        else:
+            fitness = float(x_end - x0)
+        return EpisodeResult(fitness, steps_run, reason, None)
+
+    state = world.read(record)
+    x0 = state.position[0]
+    yaw0 = yaw_of(state.orientation)
+    need_feet = arch.uses_global_sensors or record
+    feet0 = world.foot_positions() if need_feet or rear_foot else None
+    traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
+    hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
+
     inputs = ctl.InputBuffer(arch, out=net.inputs)
     touch = np.zeros(2)
     # Kept buffers for the per-step maps (the same operations in the same order, no temporaries).

@@ -10,6 +10,7 @@ from __future__ import annotations
 import ctypes
 import math
 import os
+import struct
 import sys
 import tempfile
 from dataclasses import dataclass
@@ -66,7 +67,9 @@ class BodyState:
 class World:
     """A headless PyBullet client that builds one biped on a plane per episode."""
 
-    def __init__(self, gui: bool = False) -> None:
+    def __init__(self, gui: bool = False, compiled_loop: bool = True) -> None:
+        """compiled_loop=False: episodes in this world always run the Python loop (the reference)."""
+        self.compiled_loop = compiled_loop
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
         if self.client < 0:
             raise RuntimeError("could not connect to PyBullet")
@@ -78,6 +81,7 @@ class World:
         self._decorated = False
         self._removed = 0  # bodies removed since the last reset
         self._forces = [0.0] * 6  # the torque ceilings last sent, reused while unchanged
+        self._native: int | None | bool = False  # C API handle, not looked up yet
 
     # -- building -----------------------------------------------------------------
     def _urdf_file(self, urdf_text: str) -> str:
@@ -140,12 +144,14 @@ class World:
         pb.configureDebugVisualizer(pb.COV_ENABLE_TINY_RENDERER, int(visual_ground), physicsClientId=c)
         self.robot = pb.loadURDF(self._urdf_file(urdf_text), [0, 0, start_height(spec.body)], [0, 0, 0, 1],
                                  flags=flags, physicsClientId=c)
-        names = {}
+        names, dofs = {}, {}
         for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
             info = pb.getJointInfo(self.robot, j, physicsClientId=c)
             names[info[1].decode()] = j
             names[info[12].decode()] = j  # child link name -> its index
+            dofs[j] = info[4]  # velocity (u) index: what the C API's motor commands address
         self.joints = [names[n] for n in JOINT_NAMES]
+        self.dofs = [dofs[j] for j in self.joints]
         self.feet = [names[n] for n in FOOT_LINKS]
         for link in [-1] + list(range(pb.getNumJoints(self.robot, physicsClientId=c))):
             # Friction combines as a product in Bullet: the body's 1.0 leaves the ground's value.
@@ -184,6 +190,23 @@ class World:
             elif cp[3] == fr:
                 right = True
         return BodyState(np.array([s[0] for s in js]), [s[1] for s in js] if velocities else None, pos, orn, (left, right))
+
+    def native_client(self) -> int | None:
+        """This client's b3PhysicsClientHandle for the compiled step loop (`LOOP`), or None without one.
+
+        The loop (bipedga/_loop.c) drives this very client through the C API that the pybullet
+        module exports. pybullet keeps its handles in a static array, sPhysicsClients1, indexed by
+        client id; its place is read from the module's own symbol table, and a handle is used only
+        if it sees this world's biped with its joints.
+        """
+        if self._native is False:
+            self._native = None
+            handles = _client_handles() if LOOP is not None and self.compiled_loop else None
+            if handles is not None and 0 <= self.client < handles[1] and self.robot >= 0:
+                address = ctypes.c_void_p.from_address(handles[0] + 8 * self.client).value
+                if address and LOOP.num_joints(address, self.robot) == pb.getNumJoints(self.robot, physicsClientId=self.client):
+                    self._native = address
+        return self._native
 
     def foot_positions(self) -> np.ndarray:
         """(2, 3) world positions of the feet's centres."""
@@ -232,6 +255,71 @@ class World:
         if self.client >= 0:
             pb.disconnect(physicsClientId=self.client)
             self.client = -1
+
+
+def elf_symbols(path: str, names: list[str]) -> dict[str, tuple[int, int]]:
+    """{name: (value, size)} of the named symbols in a 64-bit little-endian ELF file's symbol table (.symtab)."""
+    with open(path, "rb") as f:
+        head = f.read(64)
+        if head[:6] != b"\x7fELF\x02\x01":
+            return {}
+        shoff, = struct.unpack_from("<Q", head, 0x28)
+        shentsize, shnum = struct.unpack_from("<HH", head, 0x3A)
+        f.seek(shoff)
+        sections = [struct.unpack_from("<IIQQQQIIQQ", f.read(shentsize)) for _ in range(shnum)]
+        found: dict[str, tuple[int, int]] = {}
+        for sh in sections:
+            if sh[1] != 2:  # SHT_SYMTAB
+                continue
+            strtab = sections[sh[6]]
+            f.seek(strtab[4])
+            strings = f.read(strtab[5])
+            f.seek(sh[4])
+            symbols = np.frombuffer(f.read(sh[5]), dtype=np.dtype([("name", "<u4"), ("info", "u1"), ("other", "u1"),
+                                                                   ("shndx", "<u2"), ("value", "<u8"), ("size", "<u8")]))
+            for name in names:
+                at = strings.find(b"\0" + name.encode() + b"\0")
+                hit = symbols[symbols["name"] == at + 1] if at >= 0 else symbols[:0]
+                if len(hit) == 1:
+                    found[name] = (int(hit["value"][0]), int(hit["size"][0]))
+        return found
+
+
+_HANDLES: tuple[int, int] | None | bool = False  # not looked up yet
+
+
+def _compiled_loop():
+    """bipedga._loop bound to pybullet and numpy, or None if it was not built or is switched off."""
+    if os.environ.get("BIPEDGA_PYTHON_LOOP"):
+        return None
+    try:
+        from bipedga import _loop
+    except ImportError:
+        return None
+    _loop.bind(pb.__file__, np.matmul, np.tanh)
+    return _loop
+
+
+#: The compiled step loop (bipedga/_loop.c), or None: then episodes run the Python loop only.
+#: BIPEDGA_PYTHON_LOOP=1 in the environment switches it off.
+LOOP = _compiled_loop()
+
+
+def _client_handles() -> tuple[int, int] | None:
+    """(address, length) of pybullet's array of client handles in this process, or None if not found."""
+    global _HANDLES
+    if _HANDLES is False:
+        _HANDLES = None
+        try:
+            syms = elf_symbols(pb.__file__, ["b3ConnectPhysicsDirect", "sPhysicsClients1"])
+            lib = ctypes.CDLL(pb.__file__, mode=os.RTLD_NOLOAD | os.RTLD_NOW)
+            connect = ctypes.cast(lib.b3ConnectPhysicsDirect, ctypes.c_void_p).value
+        except (OSError, AttributeError, ValueError, struct.error):
+            return None
+        if len(syms) == 2 and connect:
+            value, size = syms["sPhysicsClients1"]
+            _HANDLES = (connect - syms["b3ConnectPhysicsDirect"][0] + value, size // 8)
+    return _HANDLES
 
 
 _WORLD: World | None = None

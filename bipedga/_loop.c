@@ -1,0 +1,472 @@
+/* The evaluation's step loop in C: the same operations as episode.evaluate's Python loop, in the
+ * same order, without a Python call per step.
+ *
+ * Why: a step of the Python loop is ~46 us of physics and ~21 us of Python around it (three
+ * PyBullet queries that build tuples, two tiny matrix products, a dozen numpy calls). Here the
+ * queries go straight to PyBullet's C API (exported by the pybullet module itself), one state
+ * request serves joints, waist and feet, and the network runs numpy's own inner loops.
+ *
+ * Bit for bit the Python loop's results, by construction:
+ * - PyBullet: the same commands with the same arguments as pybullet.c's setJointMotorControlArray
+ *   (VELOCITY_CONTROL: desired velocity, kd 1.0, maximum force), stepSimulation, getJointStates /
+ *   getBasePositionAndOrientation / getLinkStates (b3RequestActualStateCommandInit, no flags, which
+ *   only copies state out) and getContactPoints(bodyA, bodyB).
+ * - The network: np.matmul and np.tanh are called through the very inner loops numpy picks for
+ *   float64 (the ufuncs' first 'dd->d' / 'd->d' loops, handed in by Python), with the operand
+ *   layouts of Network.step, so BLAS and numpy's SIMD tanh compute exactly what they compute there.
+ * - Scalar arithmetic: one IEEE double operation per Python operation, left to right; built
+ *   with -ffp-contract=off so no multiply-add is fused.
+ * tests/test_loop.py checks the two loops against each other on every architecture.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+#include <numpy/ufuncobject.h>
+#include <dlfcn.h>
+#include <math.h>
+#include <string.h>
+
+/* ---- the parts of PyBullet's C API used here (PhysicsClientC_API.h, SharedMemoryPublic.h) ---- */
+typedef void *b3Handle; /* b3PhysicsClientHandle, b3SharedMemoryCommandHandle, b3SharedMemoryStatusHandle */
+
+struct b3JointSensorState {
+    double m_jointPosition;
+    double m_jointVelocity;
+    double m_jointForceTorque[6];
+    double m_jointMotorTorque;
+};
+
+struct b3LinkState {
+    double m_worldPosition[3]; /* centre of mass, what getLinkStates returns first */
+    double m_worldOrientation[4];
+    double m_localInertialPosition[3];
+    double m_localInertialOrientation[4];
+    double m_worldLinkFramePosition[3];
+    double m_worldLinkFrameOrientation[4];
+    double m_worldLinearVelocity[3];
+    double m_worldAngularVelocity[3];
+    double m_worldAABBMin[3];
+    double m_worldAABBMax[3];
+};
+
+struct b3ContactPointData {
+    int m_contactFlags;
+    int m_bodyUniqueIdA;
+    int m_bodyUniqueIdB;
+    int m_linkIndexA;
+    int m_linkIndexB;
+    double m_positionOnAInWS[3];
+    double m_positionOnBInWS[3];
+    double m_contactNormalOnBInWS[3];
+    double m_contactDistance;
+    double m_normalForce;
+    double m_linearFrictionForce1;
+    double m_linearFrictionForce2;
+    double m_linearFrictionDirection1[3];
+    double m_linearFrictionDirection2[3];
+};
+
+struct b3ContactInformation {
+    int m_numContactPoints;
+    struct b3ContactPointData *m_contactPointData;
+};
+
+/* Status codes (EnumSharedMemoryServerStatus) and control mode of pybullet 3.2.x. */
+enum {
+    CMD_ACTUAL_STATE_UPDATE_COMPLETED = 21,
+    CMD_STEP_FORWARD_SIMULATION_COMPLETED = 26,
+    CMD_CONTACT_POINT_INFORMATION_COMPLETED = 39,
+    CONTROL_MODE_VELOCITY = 0,
+};
+
+static struct {
+    b3Handle (*submit)(b3Handle, b3Handle);
+    int (*status_type)(b3Handle);
+    b3Handle (*control_init)(b3Handle, int, int);
+    int (*set_velocity)(b3Handle, int, double);
+    int (*set_kd)(b3Handle, int, double);
+    int (*set_max_force)(b3Handle, int, double);
+    b3Handle (*step_init)(b3Handle);
+    b3Handle (*state_init)(b3Handle, int);
+    int (*actual_state)(b3Handle, int *, int *, int *, const double **, const double **, const double **, const double **);
+    int (*joint_state)(b3Handle, b3Handle, int, struct b3JointSensorState *);
+    int (*link_state)(b3Handle, b3Handle, int, struct b3LinkState *);
+    b3Handle (*contact_init)(b3Handle);
+    void (*contact_body_a)(b3Handle, int);
+    void (*contact_body_b)(b3Handle, int);
+    void (*contact_info)(b3Handle, struct b3ContactInformation *);
+    int (*num_joints)(b3Handle, int);
+    int bound;
+} api;
+
+/* numpy's float64 inner loops and their data pointers. */
+static PyUFuncGenericFunction matmul_loop, tanh_loop;
+static void *matmul_data, *tanh_data;
+
+/* The ufunc's first loop whose operands are all float64: the one numpy's type resolution picks
+ * for float64 arrays (a linear search of the registered loops, first match wins). */
+static int float64_loop(PyObject *obj, const char *name, PyUFuncGenericFunction *loop, void **data)
+{
+    if (!PyObject_TypeCheck(obj, &PyUFunc_Type)) {
+        PyErr_Format(PyExc_TypeError, "%s is not a numpy ufunc", name);
+        return 0;
+    }
+    PyUFuncObject *u = (PyUFuncObject *)obj;
+    for (int i = 0; i < u->ntypes; i++) {
+        int all = 1;
+        for (int k = 0; k < u->nargs; k++)
+            all &= u->types[i * u->nargs + k] == NPY_DOUBLE;
+        if (all) {
+            *loop = u->functions[i];
+            *data = u->data[i];
+            return 1;
+        }
+    }
+    PyErr_Format(PyExc_RuntimeError, "%s has no float64 loop", name);
+    return 0;
+}
+
+static PyObject *bind(PyObject *self, PyObject *args)
+{
+    const char *path;
+    PyObject *mm, *th;
+    if (!PyArg_ParseTuple(args, "sOO", &path, &mm, &th))
+        return NULL;
+    if (!float64_loop(mm, "matmul", &matmul_loop, &matmul_data) || !float64_loop(th, "tanh", &tanh_loop, &tanh_data))
+        return NULL;
+    void *lib = dlopen(path, RTLD_NOW | RTLD_NOLOAD);
+    if (lib == NULL) {
+        PyErr_Format(PyExc_RuntimeError, "pybullet's library %s is not loaded", path);
+        return NULL;
+    }
+#define SYM(field, name)                                                                  \
+    do {                                                                                  \
+        *(void **)(&api.field) = dlsym(lib, name);                                        \
+        if (api.field == NULL) {                                                          \
+            PyErr_Format(PyExc_RuntimeError, "pybullet's library has no %s", name);      \
+            return NULL;                                                                  \
+        }                                                                                 \
+    } while (0)
+    SYM(submit, "b3SubmitClientCommandAndWaitStatus");
+    SYM(status_type, "b3GetStatusType");
+    SYM(control_init, "b3JointControlCommandInit2");
+    SYM(set_velocity, "b3JointControlSetDesiredVelocity");
+    SYM(set_kd, "b3JointControlSetKd");
+    SYM(set_max_force, "b3JointControlSetMaximumForce");
+    SYM(step_init, "b3InitStepSimulationCommand");
+    SYM(state_init, "b3RequestActualStateCommandInit");
+    SYM(actual_state, "b3GetStatusActualState");
+    SYM(joint_state, "b3GetJointState");
+    SYM(link_state, "b3GetLinkState");
+    SYM(contact_init, "b3InitRequestContactPointInformation");
+    SYM(contact_body_a, "b3SetContactFilterBodyA");
+    SYM(contact_body_b, "b3SetContactFilterBodyB");
+    SYM(contact_info, "b3GetContactPointInformation");
+    SYM(num_joints, "b3GetNumJoints");
+#undef SYM
+    /* dlopen(RTLD_NOLOAD) took a reference; the library stays loaded for the process anyway. */
+    api.bound = 1;
+    Py_RETURN_NONE;
+}
+
+static PyObject *num_joints(PyObject *self, PyObject *args)
+{
+    unsigned long long client;
+    int body;
+    if (!PyArg_ParseTuple(args, "Ki", &client, &body))
+        return NULL;
+    if (!api.bound) {
+        PyErr_SetString(PyExc_RuntimeError, "bind() first");
+        return NULL;
+    }
+    return PyLong_FromLong(api.num_joints((b3Handle)(uintptr_t)client, body));
+}
+
+/* ---- the loop ---- */
+enum { COMPLETED, FALL, TWIST, AIRBORNE, UNSTABLE }; /* episode.STOP_REASONS order */
+enum { ARCH_LEGS, ARCH_GLOBAL, ARCH_BOTH_SIDES, ARCH_MONOLITHIC }; /* how inputs are filled */
+
+#define MAX_NETS 2
+#define MAX_Z 32
+#define MAX_H 8
+
+typedef struct {
+    b3Handle sm;
+    int body, ground;
+    int joints[6], dofs[6], feet[2];
+    int need_feet;
+    /* after a read */
+    double angles[6], pos[3], orn[4], feet_x[2];
+    int contact[2];
+} Robot;
+
+static int read_state(Robot *r)
+{
+    b3Handle status = api.submit(r->sm, api.state_init(r->sm, r->body));
+    if (api.status_type(status) != CMD_ACTUAL_STATE_UPDATE_COMPLETED)
+        return 0;
+    const double *q = NULL;
+    api.actual_state(status, NULL, NULL, NULL, NULL, &q, NULL, NULL);
+    for (int i = 0; i < 3; i++)
+        r->pos[i] = q[i];
+    for (int i = 0; i < 4; i++)
+        r->orn[i] = q[3 + i];
+    struct b3JointSensorState js;
+    for (int j = 0; j < 6; j++) {
+        if (!api.joint_state(r->sm, status, r->joints[j], &js))
+            return 0;
+        r->angles[j] = js.m_jointPosition;
+    }
+    if (r->need_feet) {
+        struct b3LinkState ls;
+        for (int k = 0; k < 2; k++) {
+            if (!api.link_state(r->sm, status, r->feet[k], &ls))
+                return 0;
+            r->feet_x[k] = ls.m_worldPosition[0];
+        }
+    }
+    b3Handle cmd = api.contact_init(r->sm);
+    api.contact_body_a(cmd, r->body);
+    api.contact_body_b(cmd, r->ground);
+    status = api.submit(r->sm, cmd);
+    if (api.status_type(status) != CMD_CONTACT_POINT_INFORMATION_COMPLETED)
+        return 0;
+    struct b3ContactInformation ci;
+    api.contact_info(r->sm, &ci);
+    r->contact[0] = r->contact[1] = 0;
+    for (int i = 0; i < ci.m_numContactPoints; i++) {
+        int link = ci.m_contactPointData[i].m_linkIndexA;
+        if (link == r->feet[0])
+            r->contact[0] = 1;
+        else if (link == r->feet[1])
+            r->contact[1] = 1;
+    }
+    return 1;
+}
+
+static double yaw_of(const double q[4])
+{
+    double x = q[0], y = q[1], z = q[2], w = q[3];
+    return atan2(2.0 * (w * z - x * y), 1.0 - 2.0 * (x * x + z * z));
+}
+
+/* C = A @ B for C-contiguous (m, k) and (k, p), through numpy's matmul loop. */
+static void matmul(double *a, double *b, double *c, npy_intp m, npy_intp k, npy_intp p)
+{
+    char *args[3] = {(char *)a, (char *)b, (char *)c};
+    npy_intp dims[4] = {1, m, k, p}; /* outer loop of 1; core dimensions n, k, m of (n?,k),(k,m?)->(n?,m?) */
+    npy_intp steps[9] = {0, 0, 0, k * 8, 8, p * 8, 8, p * 8, 8};
+    matmul_loop(args, dims, steps, matmul_data);
+}
+
+static void vtanh(double *in, double *out, npy_intp n)
+{
+    char *args[2] = {(char *)in, (char *)out};
+    npy_intp steps[2] = {8, 8};
+    tanh_loop(args, &n, steps, tanh_data);
+}
+
+static int buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *name)
+{
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+        return 0;
+    if (view->itemsize != 8 || strcmp(view->format, "d") != 0 || view->len != n * 8) {
+        PyErr_Format(PyExc_ValueError, "%s must be %zd contiguous float64 values", name, n);
+        PyBuffer_Release(view);
+        return 0;
+    }
+    return 1;
+}
+
+/* run(client, body, ground, joints, dofs, feet, arch, n_nets, n_inputs, n_hidden, cross,
+ *     w_hidden, w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
+ *     kp, max_torque, min_z, max_yaw, n_steps, n_initial, airborne_from, need_feet)
+ * -> (steps_run, stop_reason, x0, x_end, (foot0_x left, right), (foot_x left, right))
+ * Feet are read only with need_feet (global sensing); otherwise their entries are nan. */
+static PyObject *run(PyObject *self, PyObject *args)
+{
+    unsigned long long client;
+    int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet;
+    int joints[6], dofs[6], feet[2];
+    PyObject *o_wh, *o_wo, *o_init, *o_sg, *o_so, *o_mg, *o_mo;
+    double kp, tau, min_z, max_yaw;
+    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOddddiiip", &client, &body, &ground,
+                          &joints[0], &joints[1], &joints[2], &joints[3], &joints[4], &joints[5],
+                          &dofs[0], &dofs[1], &dofs[2], &dofs[3], &dofs[4], &dofs[5], &feet[0], &feet[1],
+                          &arch, &n_nets, &n_in, &h, &cross, &o_wh, &o_wo, &o_init, &o_sg, &o_so, &o_mg, &o_mo,
+                          &kp, &tau, &min_z, &max_yaw, &n_steps, &n_initial, &airborne_from, &need_feet))
+        return NULL;
+    if (!api.bound) {
+        PyErr_SetString(PyExc_RuntimeError, "bind() first");
+        return NULL;
+    }
+    int n_z = n_in + 1 + h * (cross ? 2 : 1), n_out = 6 / n_nets;
+    if (n_nets < 1 || n_nets > MAX_NETS || h < 1 || h > MAX_H || n_z > MAX_Z || 6 % n_nets) {
+        PyErr_SetString(PyExc_ValueError, "architecture out of the compiled loop's range");
+        return NULL;
+    }
+    Py_buffer b_wh, b_wo, b_init, b_sg, b_so, b_mg, b_mo;
+    Py_buffer *views[7] = {&b_wh, &b_wo, &b_init, &b_sg, &b_so, &b_mg, &b_mo};
+    PyObject *objs[7] = {o_wh, o_wo, o_init, o_sg, o_so, o_mg, o_mo};
+    Py_ssize_t sizes[7] = {(Py_ssize_t)n_z * h, (Py_ssize_t)(h + 1) * n_out, 6, 6, 6, 6, 6};
+    const char *names[7] = {"w_hidden", "w_output", "initial_targets", "sense_gain", "sense_offset", "motor_gain", "motor_offset"};
+    int got = 0;
+    for (; got < 7; got++)
+        if (!buffer(objs[got], views[got], sizes[got], names[got]))
+            break;
+    if (got < 7) {
+        for (int i = 0; i < got; i++)
+            PyBuffer_Release(views[i]);
+        return NULL;
+    }
+    double *w_hidden = b_wh.buf, *w_output = b_wo.buf, *initial = b_init.buf;
+    double *sg = b_sg.buf, *so = b_so.buf, *mg = b_mg.buf, *mo = b_mo.buf;
+
+    Robot r = {.sm = (b3Handle)(uintptr_t)client, .body = body, .ground = ground, .need_feet = need_feet};
+    memcpy(r.joints, joints, sizeof joints);
+    memcpy(r.dofs, dofs, sizeof dofs);
+    memcpy(r.feet, feet, sizeof feet);
+    r.feet_x[0] = r.feet_x[1] = NAN;
+
+    /* Network.step's buffers: z = [inputs, 1, own hidden, (other leg's hidden)] per net, zh = [hidden, 1]. */
+    double z[MAX_NETS][MAX_Z] = {{0}}, zh[MAX_NETS][MAX_H + 1] = {{0}}, act[MAX_NETS][MAX_H], out[6];
+    for (int i = 0; i < n_nets; i++) {
+        z[i][n_in] = 1.0;
+        zh[i][h] = 1.0;
+    }
+    double zc[MAX_NETS * MAX_Z], zhc[MAX_NETS * (MAX_H + 1)], actc[MAX_NETS * MAX_H];
+
+    int ok = 1, reason = COMPLETED, t = 0;
+    double x0, yaw0, yaw, feet0[2], scaled[6], touch[2], targets[6], velocity[6];
+    const double *tgt;
+    PyThreadState *ts = PyEval_SaveThread(); /* the loop touches no Python object */
+    ok = read_state(&r);
+    x0 = r.pos[0];
+    yaw0 = yaw_of(r.orn);
+    yaw = yaw0;
+    feet0[0] = r.feet_x[0];
+    feet0[1] = r.feet_x[1];
+    for (t = 0; ok && t < n_steps; t++) {
+        if (t < n_initial) {
+            tgt = initial;
+        } else {
+            for (int j = 0; j < 6; j++) {
+                scaled[j] = r.angles[j] * sg[j];
+                scaled[j] += so[j];
+            }
+            touch[0] = r.contact[0] ? 1.0 : -1.0;
+            touch[1] = r.contact[1] ? 1.0 : -1.0;
+            /* InputBuffer.fill */
+            if (arch == ARCH_MONOLITHIC) {
+                for (int j = 0; j < 6; j++)
+                    z[0][j] = scaled[j];
+                z[0][6] = touch[0];
+                z[0][7] = touch[1];
+            } else {
+                for (int i = 0; i < 2; i++) {
+                    for (int j = 0; j < 3; j++)
+                        z[i][j] = scaled[3 * i + j];
+                    z[i][3] = touch[i];
+                }
+                if (arch == ARCH_GLOBAL) {
+                    double d = fabs(yaw - yaw0);
+                    double wo = max_yaw < d ? max_yaw : d; /* Python's min(d, max_yaw) */
+                    double wp = r.pos[0] - x0;
+                    for (int i = 0; i < 2; i++) {
+                        z[i][4] = wo;
+                        z[i][5] = wp;
+                        z[i][6] = r.feet_x[i] - feet0[i];
+                    }
+                } else if (arch == ARCH_BOTH_SIDES) {
+                    for (int j = 0; j < 4; j++) {
+                        z[0][4 + j] = z[1][j];
+                        z[1][4 + j] = z[0][j];
+                    }
+                }
+            }
+            /* Network.step */
+            for (int i = 0; i < n_nets; i++) {
+                for (int j = 0; j < h; j++) {
+                    z[i][n_in + 1 + j] = zh[i][j];
+                    if (cross)
+                        z[i][n_in + 1 + h + j] = zh[n_nets - 1 - i][j];
+                }
+                memcpy(zc + i * n_z, z[i], n_z * sizeof(double));
+            }
+            matmul(zc, w_hidden, actc, n_nets, n_z, h);
+            for (int i = 0; i < n_nets; i++) {
+                memcpy(act[i], actc + i * h, h * sizeof(double));
+                vtanh(act[i], zh[i], h);
+                memcpy(zhc + i * (h + 1), zh[i], (h + 1) * sizeof(double));
+            }
+            matmul(zhc, w_output, out, n_nets, h + 1, n_out);
+            vtanh(out, out, 6);
+            for (int j = 0; j < 6; j++) {
+                targets[j] = out[j] * mg[j];
+                targets[j] += mo[j];
+            }
+            tgt = targets;
+        }
+        for (int j = 0; j < 6; j++) {
+            velocity[j] = tgt[j] - r.angles[j];
+            velocity[j] *= kp;
+        }
+        b3Handle cmd = api.control_init(r.sm, r.body, CONTROL_MODE_VELOCITY);
+        for (int j = 0; j < 6; j++) {
+            api.set_velocity(cmd, r.dofs[j], velocity[j]);
+            api.set_kd(cmd, r.dofs[j], 1.0);
+            api.set_max_force(cmd, r.dofs[j], tau);
+        }
+        api.submit(r.sm, cmd);
+        if (api.status_type(api.submit(r.sm, api.step_init(r.sm))) != CMD_STEP_FORWARD_SIMULATION_COMPLETED) {
+            ok = 0;
+            break;
+        }
+        if (!(ok = read_state(&r)))
+            break;
+        yaw = yaw_of(r.orn);
+
+        double px = r.pos[0], py = r.pos[1], pz = r.pos[2];
+        if (!(isfinite(pz) && isfinite(px) && isfinite(py)) || fabs(pz) > 1e3 || fabs(px) > 1e4 || fabs(py) > 1e4) {
+            reason = UNSTABLE;
+            break;
+        }
+        if (pz < min_z) {
+            reason = FALL;
+            break;
+        }
+        if (fabs(yaw - yaw0) > max_yaw) {
+            reason = TWIST;
+            break;
+        }
+        if (t >= airborne_from && !(r.contact[0] || r.contact[1])) {
+            reason = AIRBORNE;
+            break;
+        }
+    }
+    PyEval_RestoreThread(ts);
+    for (int i = 0; i < 7; i++)
+        PyBuffer_Release(views[i]);
+    if (!ok) {
+        PyErr_Format(PyExc_RuntimeError, "a PyBullet command failed at step %d", t);
+        return NULL;
+    }
+    int steps_run = n_steps > 0 ? (t < n_steps ? t + 1 : n_steps) : 0;
+    return Py_BuildValue("iidd(dd)(dd)", steps_run, reason, x0, r.pos[0], feet0[0], feet0[1], r.feet_x[0], r.feet_x[1]);
+}
+
+static PyMethodDef methods[] = {
+    {"bind", bind, METH_VARARGS, "bind(pybullet_library_path, numpy.matmul, numpy.tanh)"},
+    {"num_joints", num_joints, METH_VARARGS, "num_joints(client_handle, body): b3GetNumJoints, to check a handle"},
+    {"run", run, METH_VARARGS, "One evaluation's step loop; see the comment above run() in _loop.c."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_loop", "The evaluation's step loop, compiled.", -1, methods};
+
+PyMODINIT_FUNC PyInit__loop(void)
+{
+    import_umath(); /* numpy's ufunc C API, for PyUFunc_Type */
+    return PyModule_Create(&module);
+}
