@@ -61,7 +61,7 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     with no sensors, networks or stop checks. The simulation is deterministic, so the body goes
     through exactly the evaluation's states and contacts, and the difference to the full
     evaluation (world building included) is what bipedga adds.
-    Returns steps/s of the limit ("physics"), of full evaluations with the compiled loop
+    Returns the median steps/s of the limit ("physics"), of full evaluations with the compiled loop
     ("episode", what evolution runs) and with the Python loop ("python_loop", its reference), of
     the replay with World.read after every step ("floor", the floor of any Python loop), and the
     setup (world building) time per evaluation ("setup", s).
@@ -76,8 +76,9 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
         parts = split_genome(genome, spec.controller)
         logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau), log.commands))
     log.commands = None
-    steps = 0
-    times = dict.fromkeys(("physics", "floor", "episode", "python_loop"), 0.0)
+    # Per replay/evaluation rates; each figure is their median, which a moment of noise on a
+    # shared machine (one slow segment of a tenth of a second) does not move.
+    rates: dict[str, list[float]] = {key: [] for key in ("physics", "floor", "episode", "python_loop")}
     for _ in range(repeats):
         for genome, urdf, commands in logs:
             world.build(spec, urdf)
@@ -86,7 +87,7 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
             for v in commands:
                 world.drive(v, tau)
                 world.step()
-            times["physics"] += time.perf_counter() - t0
+            rates["physics"].append(len(commands) / (time.perf_counter() - t0))
             replayed = world.read().position[0] - x0
             # The same replay with the state read after every step (World.read: joint states, base
             # pose, contacts), which any closed-loop controller needs: the floor of a Python loop.
@@ -96,12 +97,11 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
                 world.drive(v, tau)
                 world.step()
                 world.read(False)
-            times["floor"] += time.perf_counter() - t0
-            steps += len(commands)
+            rates["floor"].append(len(commands) / (time.perf_counter() - t0))
             for key, w in (("episode", world), ("python_loop", log)):
                 t0 = time.perf_counter()
                 r = episode.evaluate(spec, genome, world=w)
-                times[key] += time.perf_counter() - t0
+                rates[key].append(r.steps / (time.perf_counter() - t0))
                 if r.steps != len(commands) or replayed != r.fitness:
                     raise RuntimeError(f"the replay did not retrace the evaluation ({key}): {len(commands)} steps to "
                                        f"{replayed!r} ul, the evaluation {r.steps} steps to {r.fitness!r} ul")
@@ -113,8 +113,7 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     compiled = world.native_client() is not None
     world.close()
     log.close()
-    rates = {key: steps / t for key, t in times.items()}
-    return rates | {"setup": setup, "compiled": compiled}
+    return {key: float(np.median(r)) for key, r in rates.items()} | {"setup": setup, "compiled": compiled}
 
 
 def evolve_evals_per_s(spec: Spec, executor) -> float:
@@ -149,7 +148,7 @@ def main() -> None:
 
     spec = Spec()  # the paper's settings: decoupled controller, 2000 steps
     genomes = bench_genomes(spec)
-    loops = physics_and_episode_steps_per_s(spec, genomes, 1 if q else 5)
+    loops = physics_and_episode_steps_per_s(spec, genomes, 1 if q else 8)
     physics, ep_rate, setup, floor = loops["physics"], loops["episode"], loops["setup"], loops["floor"]
     step_time_2000 = 2000 / ep_rate
 
@@ -159,20 +158,28 @@ def main() -> None:
                       "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
     # The three executors are timed in turn, three rounds (one with --quick), and each figure is
     # the median of its rounds: a run of a few seconds varies by several per cent on its own.
+    # The Dask cluster lives only for its own timing: idle, its scheduler, nannies and workers
+    # still wake several times a second, which took 5-10 % off the local pools measured beside it.
     executors = {1: LocalExecutor(1), 2: LocalExecutor(2)}
-    specs = {1: evo.with_overrides(run={"workers": 1}), 2: evo.with_overrides(run={"workers": 2})}
-    if not args.no_dask:
-        try:
-            executors["dask"] = DaskExecutor(None, 2)
-            specs["dask"] = evo.with_overrides(run={"workers": 2, "executor": "dask"})
-        except Exception as exc:  # the extra may be missing; say so rather than fail
-            print(f"dask: not measured ({exc})", file=sys.stderr)
+    specs = {1: evo.with_overrides(run={"workers": 1}), 2: evo.with_overrides(run={"workers": 2}),
+             "dask": evo.with_overrides(run={"workers": 2, "executor": "dask"})}
     for key, ex in executors.items():  # start the workers outside the timing
-        ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * (1 if key == 1 else 2))
-    rounds: dict = {key: [] for key in executors}
+        ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * key)
+    rounds: dict = {1: [], 2: []} | ({} if args.no_dask else {"dask": []})
     for _ in range(1 if q else 3):
-        for key, ex in executors.items():
-            rounds[key].append(evolve_evals_per_s(specs[key], ex))
+        for key in list(rounds):
+            if key == "dask":
+                try:
+                    ex = DaskExecutor(None, 2)
+                except Exception as exc:  # the extra may be missing; say so rather than fail
+                    print(f"dask: not measured ({exc})", file=sys.stderr)
+                    del rounds["dask"]
+                    break
+                ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * 2)
+                rounds[key].append(evolve_evals_per_s(specs[key], ex))
+                ex.close()
+            else:
+                rounds[key].append(evolve_evals_per_s(specs[key], executors[key]))
     for ex in executors.values():
         ex.close()
     rates = {key: float(np.median(r)) for key, r in rounds.items()}

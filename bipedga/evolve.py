@@ -8,7 +8,7 @@ from __future__ import annotations
 import shutil
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -55,6 +55,22 @@ def evaluate_population(spec: Spec, genomes: np.ndarray, executor: Executor) -> 
 Evaluated = tuple[np.ndarray, dict[int, episode.EpisodeResult]]
 
 
+def _packed(result: episode.EpisodeResult) -> episode.EpisodeResult:
+    return replace(result, trajectory=store.pack_trajectory(result.trajectory))
+
+
+def _evaluate_chunk_packed(spec: Spec, genomes: np.ndarray, record_from: float) -> Evaluated:
+    """episode.evaluate_chunk_recording, run on a worker: its trajectories come back already compressed
+    for the store (store.pack_trajectory), which keeps that work off the main process."""
+    out, recorded = episode.evaluate_chunk_recording(spec, genomes, record_from)
+    return out, {i: _packed(r) for i, r in recorded.items()}
+
+
+def _record_packed(spec: Spec, genome: np.ndarray) -> episode.EpisodeResult:
+    """episode.record_champion, run on a worker, its trajectory compressed there (see _evaluate_chunk_packed)."""
+    return _packed(episode.record_champion(spec, genome))
+
+
 def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, record_from: float | None,
                       expected_steps: np.ndarray | None = None) -> Callable[[], Evaluated]:
     """Start evaluating `genomes` on the executor; the returned function waits and gives their
@@ -74,7 +90,7 @@ def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, recor
     if record_from is None:
         pending = executor.submit(episode.evaluate_chunk, [(spec, sent[i : i + n]) for i in starts])
     else:
-        pending = executor.submit(episode.evaluate_chunk_recording, [(spec, sent[i : i + n], record_from) for i in starts])
+        pending = executor.submit(_evaluate_chunk_packed, [(spec, sent[i : i + n], record_from) for i in starts])
 
     def collect() -> Evaluated:
         chunks = pending.result()
@@ -217,7 +233,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             # A resumed run has not recorded its current champion yet; "all" needs its trajectory,
             # but best.h5 already holds that champion, found in an earlier generation.
             need = changed or (mode == "all" and best_traj is None)
-            recording = executor.submit(episode.record_champion, [(spec, genomes[champ])]) if need and champ not in found else None
+            recording = executor.submit(_record_packed, [(spec, genomes[champ])]) if need and champ not in found else None
             # The next generation depends only on this one's genomes and fitness: its evaluations start
             # now, so the workers are busy while this generation's champion is recorded and it is written.
             nxt = start(g + 1, genomes, fitness, steps) if g + 1 < gas.generations else None

@@ -15,6 +15,7 @@ import resource
 import shutil
 import signal
 import threading
+import zlib
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -138,8 +139,43 @@ def _stamp(f: h5py.File, kind: str) -> None:
     f.attrs["bipedga_version"] = __version__
 
 
-def _write_trajectory(group: h5py.Group, trajectory: dict[str, np.ndarray]) -> None:
+@dataclass(frozen=True)
+class PackedArray:
+    """An array already filtered as one HDF5 chunk would be by _COMPRESS (shuffle, then gzip).
+
+    Made by `pack_trajectory` where the trajectory was recorded (a worker), so that the main
+    process writes the bytes as they are (a direct chunk write) instead of compressing each
+    champion's trajectory itself, once for best.h5 and once for evolution.h5.
+    """
+
+    shape: tuple[int, ...]
+    dtype: str
+    data: bytes
+
+    @property
+    def nbytes(self) -> int:
+        """The array's size before compression (what the space checks reserve, as for a plain array)."""
+        return int(np.prod(self.shape)) * np.dtype(self.dtype).itemsize
+
+    @staticmethod
+    def of(values: np.ndarray) -> PackedArray:
+        v = np.ascontiguousarray(values)
+        # HDF5's shuffle filter: byte k of every element, for k = 0 .. itemsize-1, in turn.
+        shuffled = v.reshape(-1).view(np.uint8).reshape(-1, v.dtype.itemsize).T.tobytes()
+        return PackedArray(v.shape, v.dtype.str, zlib.compress(shuffled, _COMPRESS["compression_opts"]))
+
+
+def pack_trajectory(trajectory: dict[str, np.ndarray]) -> dict[str, np.ndarray | PackedArray]:
+    """The trajectory with every array that _write_trajectory would compress already compressed."""
+    return {name: PackedArray.of(v) if np.asarray(v).size > 64 else v for name, v in trajectory.items()}
+
+
+def _write_trajectory(group: h5py.Group, trajectory: dict[str, np.ndarray | PackedArray]) -> None:
     for name, values in trajectory.items():
+        if isinstance(values, PackedArray):
+            ds = group.create_dataset(name, shape=values.shape, dtype=np.dtype(values.dtype), chunks=values.shape, **_COMPRESS)
+            ds.id.write_direct_chunk((0,) * len(values.shape), values.data)
+            continue
         values = np.asarray(values)
         kw = _COMPRESS if values.size > 64 else {}
         group.create_dataset(name, data=values, **kw)
@@ -164,7 +200,7 @@ class Champion:
     steps: int
     stop_reason: int
     genome: np.ndarray
-    trajectory: dict[str, np.ndarray] | None
+    trajectory: dict[str, np.ndarray] | None  # as read; one being written may hold PackedArrays
     path: Path | None = None
 
 
@@ -366,7 +402,8 @@ class EvolutionWriter:
         if generation != self.generations_complete:
             raise ValueError(f"generation {generation} written out of order (have {self.generations_complete})")
         arrays = [genomes, fitness, steps, stop_reason, genomes[champion], *(trajectory or {}).values()]
-        _check_space(self.path, sum(np.asarray(a).nbytes for a in arrays), f"generation {generation}")
+        _check_space(self.path, sum(a.nbytes if isinstance(a, PackedArray) else np.asarray(a).nbytes for a in arrays),
+                     f"generation {generation}")
         g, c = self.f["generations"], self.f["champions"]
         try:
             with _uninterrupted():

@@ -4,6 +4,7 @@ re-simulate to their stored fitness, elitism, refusals that leave data alone."""
 from __future__ import annotations
 
 import hashlib
+import io
 import os
 import shutil
 import subprocess
@@ -231,6 +232,13 @@ def test_longest_first_sending_changes_no_result(make_spec, random_genome):
     assert np.array_equal(res, plain)
     assert sorted(recorded) == list(np.flatnonzero(plain[:, 0] >= threshold))
     assert all(r.fitness == plain[i, 0] for i, r in recorded.items())
+    # Recorded trajectories come back compressed for the store, the same arrays once written.
+    for i, r in recorded.items():
+        assert any(isinstance(v, store.PackedArray) for v in r.trajectory.values())
+        with h5py.File(io.BytesIO(), "w") as f:
+            store._write_trajectory(f.create_group("t"), r.trajectory)
+            again = episode.evaluate(spec, genomes[i], record=True).trajectory
+            assert all(np.array_equal(f["t"][k][()], again[k]) for k in again)
 
 
 def test_inline_executor_gives_the_same_population_results(make_spec, random_genome):
@@ -259,7 +267,7 @@ def test_new_champions_are_recorded_where_they_were_evaluated(tmp_path, make_spe
     evolve(spec, tmp_path / "run", ex)
     ev = store.read_evolution(tmp_path / "run" / "replicate-00" / "evolution.h5")
     assert len(ev.trajectory_generations) >= 2  # the champion changed after generation 0
-    assert ex.calls.count("record_champion") == 1  # generation 0's only
+    assert ex.calls.count("_record_packed") == 1  # generation 0's only
     for g in ev.trajectory_generations:
         again = episode.record_champion(spec, ev.champion_genome[g])
         stored = store.read_trajectory(ev.path, g)
