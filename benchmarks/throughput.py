@@ -156,7 +156,7 @@ def main() -> None:
     # the whole pipeline (GA, hand-offs, champion re-runs, HDF5) as the first generations of a run see it.
     evo = parse_spec({"name": "bench", "ga": {"population": 40 if q else 200, "generations": 2 if q else 4},
                       "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
-    # The three executors are timed in turn, three rounds (one with --quick), and each figure is
+    # The three executors are timed in turn, five rounds (one with --quick), and each figure is
     # the median of its rounds: a run of a few seconds varies by several per cent on its own.
     # The Dask cluster lives only for its own timing: idle, its scheduler, nannies and workers
     # still wake several times a second, which took 5-10 % off the local pools measured beside it.
@@ -166,7 +166,7 @@ def main() -> None:
     for key, ex in executors.items():  # start the workers outside the timing
         ex.map(episode.evaluate_chunk, [(evo, np.zeros((0, 60)))] * key)
     rounds: dict = {1: [], 2: []} | ({} if args.no_dask else {"dask": []})
-    for _ in range(1 if q else 3):
+    for _ in range(1 if q else 5):
         for key in list(rounds):
             if key == "dask":
                 try:
