@@ -223,8 +223,8 @@ def evaluate_chunk(spec: Spec, genomes: np.ndarray) -> np.ndarray:
     return out
 
 
-def evaluate_chunk_recording(spec: Spec, genomes: np.ndarray, record_from: float) -> tuple[np.ndarray, dict[int, EpisodeResult]]:
-    """`evaluate_chunk`, plus a recorded re-run of each genome whose fitness reaches `record_from`.
+def evaluate_chunk_recording(spec: Spec, genomes: np.ndarray, record_above: float) -> tuple[np.ndarray, dict[int, EpisodeResult]]:
+    """`evaluate_chunk`, plus a recorded re-run of each genome whose fitness exceeds `record_above`.
 
     Such a genome may be the generation's new champion, whose trajectory the run stores. Recorded
     here, on the worker that found it and while the other workers are busy, it does not cost a
@@ -233,7 +233,7 @@ def evaluate_chunk_recording(spec: Spec, genomes: np.ndarray, record_from: float
     """
     out = evaluate_chunk(spec, genomes)
     return out, {int(i): check_rerun(evaluate(spec, genomes[i], record=True), *out[i])
-                 for i in np.flatnonzero(out[:, 0] >= record_from)}
+                 for i in np.flatnonzero(out[:, 0] > record_above)}
 
 
 def check_rerun(result: EpisodeResult, fitness: float, steps: int, stop_reason: int) -> EpisodeResult:

@@ -30,7 +30,7 @@ class GenerationStatus:
     generations: int
     best: float
     mean: float
-    evaluations: int  # evaluated in this generation (the kept genomes are not re-evaluated)
+    evaluations: int  # evaluated in this generation (kept genomes and exact copies are not evaluated again)
     seconds: float  # wall time of this generation
 
 
@@ -52,17 +52,19 @@ def evaluate_population(spec: Spec, genomes: np.ndarray, executor: Executor) -> 
     return submit_population(spec, genomes, executor, None)()[0]
 
 
-Evaluated = tuple[np.ndarray, dict[int, episode.EpisodeResult]]
+#: What a submitted population gives back: its (n, 3) fitness, steps and stop reasons, the
+#: recorded results {index: EpisodeResult}, and how many genomes were actually evaluated.
+Evaluated = tuple[np.ndarray, dict[int, episode.EpisodeResult], int]
 
 
 def _packed(result: episode.EpisodeResult) -> episode.EpisodeResult:
     return replace(result, trajectory=store.pack_trajectory(result.trajectory))
 
 
-def _evaluate_chunk_packed(spec: Spec, genomes: np.ndarray, record_from: float) -> Evaluated:
+def _evaluate_chunk_packed(spec: Spec, genomes: np.ndarray, record_above: float) -> tuple[np.ndarray, dict]:
     """episode.evaluate_chunk_recording, run on a worker: its trajectories come back already compressed
     for the store (store.pack_trajectory), which keeps that work off the main process."""
-    out, recorded = episode.evaluate_chunk_recording(spec, genomes, record_from)
+    out, recorded = episode.evaluate_chunk_recording(spec, genomes, record_above)
     return out, {i: _packed(r) for i, r in recorded.items()}
 
 
@@ -71,37 +73,60 @@ def _record_packed(spec: Spec, genome: np.ndarray) -> episode.EpisodeResult:
     return _packed(episode.record_champion(spec, genome))
 
 
-def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, record_from: float | None,
-                      expected_steps: np.ndarray | None = None) -> Callable[[], Evaluated]:
+def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, record_above: float | None,
+                      expected_steps: np.ndarray | None = None,
+                      known: dict[bytes, tuple[float, int, int]] | None = None) -> Callable[[], Evaluated]:
     """Start evaluating `genomes` on the executor; the returned function waits and gives their
-    (n, 3) fitness, steps and stop reasons, and the trajectory of every genome whose fitness
-    reaches `record_from`, recorded by the worker that evaluated it: {index in genomes: result}.
+    (n, 3) fitness, steps and stop reasons, the trajectory of every genome whose fitness exceeds
+    `record_above`, recorded by the worker that evaluated it ({index in genomes: result}), and
+    the number of genomes evaluated.
+
+    A genome identical bit for bit to one in `known` (genome bytes -> its fitness, steps and stop
+    reason) or to an earlier one in `genomes` is not evaluated again: evaluation is deterministic,
+    so it gets its twin's results. (In a converged run about half the new genomes are copies of
+    kept ones: crossing two identical parents gives them back unless mutation strikes.)
 
     With `expected_steps` (a guess of each genome's episode length) the longest are sent first,
     so that a generation does not end with one worker busy on a long episode and the others
     idle. The order sent changes nothing else: results come back in the order of `genomes`.
     """
-    if len(genomes) == 0:
-        return lambda: (np.zeros((0, 3)), {})
-    order = np.arange(len(genomes)) if expected_steps is None else np.argsort(-expected_steps, kind="stable")
+    known = known or {}
+    keys = [g.tobytes() for g in genomes]
+    first: dict[bytes, int] = {}  # genome -> the index of its first occurrence, the one evaluated
+    for i, k in enumerate(keys):
+        if k not in known and k not in first:
+            first[k] = i
+    todo = np.fromiter(first.values(), dtype=np.int64, count=len(first))
+
+    def fill(out: np.ndarray) -> np.ndarray:
+        res = np.empty((len(genomes), 3))
+        res[todo] = out
+        for i, k in enumerate(keys):
+            if first.get(k) != i:
+                res[i] = known[k] if k in known else res[first[k]]
+        return res
+
+    if len(todo) == 0:
+        return lambda: (fill(np.zeros((0, 3))), {}, 0)
+    order = todo if expected_steps is None else todo[np.argsort(-np.asarray(expected_steps)[todo], kind="stable")]
     sent = genomes[order]
     n = spec.run.chunk_size
     starts = range(0, len(sent), n)
-    if record_from is None:
+    if record_above is None:
         pending = executor.submit(episode.evaluate_chunk, [(spec, sent[i : i + n]) for i in starts])
     else:
-        pending = executor.submit(_evaluate_chunk_packed, [(spec, sent[i : i + n], record_from) for i in starts])
+        pending = executor.submit(_evaluate_chunk_packed, [(spec, sent[i : i + n], record_above) for i in starts])
 
     def collect() -> Evaluated:
         chunks = pending.result()
-        if record_from is None:
+        if record_above is None:
             out, recorded = np.concatenate(chunks), {}
         else:
             out = np.concatenate([c[0] for c in chunks])
             recorded = {int(order[i + j]): r for i, (_, rec) in zip(starts, chunks) for j, r in rec.items()}
-        res = np.empty_like(out)
-        res[order] = out
-        return res, recorded
+        by_index = np.empty((len(genomes), 3))
+        by_index[order] = out
+        return fill(by_index[todo]), recorded, len(todo)
 
     return collect
 
@@ -201,24 +226,29 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             genomes = fitness = steps = reasons = champ_genome = None
         best_traj: dict | None = None  # the current champion's trajectory, once recorded
 
-        def start(g: int, genomes: np.ndarray | None, fitness: np.ndarray | None, steps: np.ndarray | None):
+        def start(g: int, genomes: np.ndarray | None, fitness: np.ndarray | None, steps: np.ndarray | None,
+                  reasons: np.ndarray | None):
             """Breed generation g from generation g-1 and send its new genomes to the workers."""
             rng = ga.generation_rng(spec.run.seed, replicate, g)
             if g == 0:
                 first = ga.initial_population(rng, gas, length)
                 return first, None, submit_population(spec, first, executor, None)
-            # Only a new genome at least as fit as the current champion can replace it. A new
-            # genome's episode is guessed to last as long as its longer-lived parent's.
+            # Only a new genome fitter than the current champion can replace it: the champion is
+            # kept, first in the next generation, and ranking is stable, so a tie leaves it champion.
+            # (Recording ties too was most of a converged run's work: half the new genomes of a
+            # run's late generations are clones that tie it.) A new genome's episode is guessed to
+            # last as long as its longer-lived parent's.
             best = float(fitness[ga.rank(fitness)[0]])
             off = ga.next_generation(rng, genomes, fitness, gas)
             guess = steps[off.parents].max(axis=1)
-            return off.genomes, off.kept, submit_population(spec, off.new, executor, best, guess)
+            known = {genomes[k].tobytes(): (fitness[k], steps[k], reasons[k]) for k in off.kept}
+            return off.genomes, off.kept, submit_population(spec, off.new, executor, best, guess, known)
 
-        nxt = start(start_at, genomes, fitness, steps) if start_at < gas.generations else None
+        nxt = start(start_at, genomes, fitness, steps, reasons) if start_at < gas.generations else None
         t0 = time.perf_counter()
         for g in range(start_at, gas.generations):
             new_genomes, kept, collect = nxt
-            res, rec = collect()
+            res, rec, n_eval = collect()
             if kept is None:
                 fitness, steps, reasons = res[:, 0], res[:, 1].astype(np.int32), res[:, 2].astype(np.int8)
                 found = {}
@@ -227,7 +257,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                 fitness = np.concatenate([fitness[kept], res[:, 0]])
                 steps = np.concatenate([steps[kept], res[:, 1].astype(np.int32)])
                 reasons = np.concatenate([reasons[kept], res[:, 2].astype(np.int8)])
-            genomes, n_eval = new_genomes, len(res)
+            genomes = new_genomes
             champ = int(ga.rank(fitness)[0])
             changed = champ_genome is None or not np.array_equal(genomes[champ], champ_genome)
             # A resumed run has not recorded its current champion yet; "all" needs its trajectory,
@@ -236,7 +266,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             recording = executor.submit(_record_packed, [(spec, genomes[champ])]) if need and champ not in found else None
             # The next generation depends only on this one's genomes and fitness: its evaluations start
             # now, so the workers are busy while this generation's champion is recorded and it is written.
-            nxt = start(g + 1, genomes, fitness, steps) if g + 1 < gas.generations else None
+            nxt = start(g + 1, genomes, fitness, steps, reasons) if g + 1 < gas.generations else None
             if need:
                 if recording is None:
                     result = found[champ]

@@ -410,14 +410,14 @@ def test_a_reused_world_gives_a_fresh_worlds_results(reference, monkeypatch):
     assert "reset" in paths and paths.count("swap") >= 4
 
 
-def test_chunk_recording_records_exactly_the_genomes_reaching_the_threshold(reference, random_genome):
+def test_chunk_recording_records_exactly_the_genomes_above_the_threshold(reference, random_genome):
     spec, g, ref = reference
     genomes = np.array([random_genome("global_sensing", seed=s) for s in range(4)] + [g])
     plain = episode.evaluate_chunk(spec, genomes)
     threshold = float(np.sort(plain[:, 0])[2])
     out, recorded = episode.evaluate_chunk_recording(spec, genomes, threshold)
     np.testing.assert_array_equal(out, plain)
-    assert sorted(recorded) == list(np.flatnonzero(plain[:, 0] >= threshold)) and len(recorded) >= 3
+    assert sorted(recorded) == list(np.flatnonzero(plain[:, 0] > threshold)) and len(recorded) >= 2
     for i, r in recorded.items():
         again = episode.record_champion(spec, genomes[i])
         assert r.fitness == plain[i, 0] and same_trajectory(r.trajectory, again.trajectory)

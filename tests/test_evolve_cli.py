@@ -228,9 +228,9 @@ def test_longest_first_sending_changes_no_result(make_spec, random_genome):
     plain = episode.evaluate_chunk(spec, genomes)
     threshold = float(np.median(plain[:, 0]))
     guess = np.array([5, 120, 7, 120, 1, 60, 30])  # sent as 1, 3, 5, 6, 2, 0, 4
-    res, recorded = submit_population(spec, genomes, InlineExecutor(), threshold, guess)()
-    assert np.array_equal(res, plain)
-    assert sorted(recorded) == list(np.flatnonzero(plain[:, 0] >= threshold))
+    res, recorded, n = submit_population(spec, genomes, InlineExecutor(), threshold, guess)()
+    assert np.array_equal(res, plain) and n == 7
+    assert sorted(recorded) == list(np.flatnonzero(plain[:, 0] > threshold))
     assert all(r.fitness == plain[i, 0] for i, r in recorded.items())
     # Recorded trajectories come back compressed for the store, the same arrays once written.
     for i, r in recorded.items():
@@ -239,6 +239,21 @@ def test_longest_first_sending_changes_no_result(make_spec, random_genome):
             store._write_trajectory(f.create_group("t"), r.trajectory)
             again = episode.evaluate(spec, genomes[i], record=True).trajectory
             assert all(np.array_equal(f["t"][k][()], again[k]) for k in again)
+
+
+def test_copies_of_evaluated_genomes_are_not_evaluated_again(make_spec, random_genome):
+    """A genome identical to a kept one, or to an earlier new one, takes its twin's results."""
+    spec = make_spec(episode={"steps": 120}, run={"chunk_size": 2})
+    a, b, c, d = (random_genome(seed=s) for s in range(4))
+    kept_result = episode.evaluate(spec, a)
+    known = {a.tobytes(): (kept_result.fitness, kept_result.steps, kept_result.stop_reason)}
+    genomes = np.array([b, a, c, b, a, d, c])  # 3 new distinct genomes, 4 copies
+    ex = _CountingExecutor()
+    threshold = -1e9  # every evaluated genome is recorded, copies are not
+    res, recorded, n = submit_population(spec, genomes, ex, threshold, np.arange(7.0), known)()
+    assert np.array_equal(res, episode.evaluate_chunk(spec, genomes))
+    assert n == 3 and ex.calls.count("_evaluate_chunk_packed") == 2  # 3 genomes in chunks of 2
+    assert sorted(recorded) == [0, 2, 5]  # first occurrences only
 
 
 def test_inline_executor_gives_the_same_population_results(make_spec, random_genome):
