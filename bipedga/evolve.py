@@ -84,7 +84,7 @@ def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, recor
     A genome identical bit for bit to one in `known` (genome bytes -> its fitness, steps and stop
     reason) or to an earlier one in `genomes` is not evaluated again: evaluation is deterministic,
     so it gets its twin's results. (In a converged run about half the new genomes are copies of
-    kept ones: crossing two identical parents gives them back unless mutation strikes.)
+    kept ones: one-point crossing of two identical parents gives them back.)
 
     With `expected_steps` (a guess of each genome's episode length) the longest are sent first,
     so that a generation does not end with one worker busy on a long episode and the others
@@ -235,9 +235,8 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                 return first, None, submit_population(spec, first, executor, None)
             # Only a new genome fitter than the current champion can replace it: the champion is
             # kept, first in the next generation, and ranking is stable, so a tie leaves it champion.
-            # (Recording ties too was most of a converged run's work: half the new genomes of a
-            # run's late generations are clones that tie it.) A new genome's episode is guessed to
-            # last as long as its longer-lived parent's.
+            # A new genome's episode is guessed to last as long as its longer-lived parent's; copies
+            # of kept genomes are not evaluated again (`known`).
             best = float(fitness[ga.rank(fitness)[0]])
             off = ga.next_generation(rng, genomes, fitness, gas)
             guess = steps[off.parents].max(axis=1)
