@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import faulthandler
+import signal
 import sys
 import time
 from pathlib import Path
@@ -318,6 +320,8 @@ def _size(text: str) -> tuple[int, int]:
 
 def run() -> None:
     """Console-script entry point: BipedgaError becomes one line on stderr and exit code 1."""
+    # `kill -USR1 PID` prints every thread's stack to stderr: to see where a run that seems stuck is.
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     try:
         app()
     except BipedgaError as exc:

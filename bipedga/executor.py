@@ -15,7 +15,7 @@ import os
 import signal
 import threading
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import CancelledError, ProcessPoolExecutor
+from concurrent.futures import FIRST_EXCEPTION, CancelledError, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from multiprocessing import resource_tracker
@@ -108,6 +108,10 @@ class _WorkerContext(mp.context.SpawnContext):
     Process = _WorkerProcess
 
 
+#: How often a wait on a local pool checks whether the pool broke (see LocalExecutor._wait).
+POLL_SECONDS = 0.5
+
+
 class LocalExecutor:
     """A pool of worker processes on this machine.
 
@@ -170,8 +174,26 @@ class LocalExecutor:
         batch.pool = self._ensure_pool()
         try:
             batch.futures = [batch.pool.submit(batch.fn, *t) for t in batch.tasks]
-        except BrokenProcessPool:
-            batch.futures = []  # found broken while queueing: result() rebuilds the pool and queues again
+        except (BrokenProcessPool, RuntimeError):
+            # Found broken while queueing (a pool that breaks also refuses new work as "shut down"):
+            # result() rebuilds the pool and queues the batch again.
+            batch.futures = []
+
+    @staticmethod
+    def _wait(batch: _PoolBatch) -> list[Any]:
+        """The batch's results, in order. On CPython 3.11 a pool that breaks while work is being
+        submitted to it can leave a future that is never resolved (terminate_broken fails pending
+        work without the submit lock): a future still pending on a pool known to be broken is
+        taken as broken too, rather than waited for forever."""
+        while True:
+            done, pending = wait(batch.futures, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
+            for f in batch.futures:  # the first failure in task order, as f.result() would give
+                if f in done and (f.cancelled() or f.exception() is not None):
+                    return [f.result()]  # raises
+            if not pending:
+                return [f.result() for f in batch.futures]
+            if getattr(batch.pool, "_broken", False):
+                raise BrokenProcessPool("the pool broke with work still pending")
 
     def _collect(self, batch: _PoolBatch) -> list[Any]:
         failures = 0
@@ -179,7 +201,7 @@ class LocalExecutor:
             try:
                 if len(batch.futures) != len(batch.tasks):
                     raise BrokenProcessPool("the pool broke while the batch was queued")
-                results = [f.result() for f in batch.futures]
+                results = self._wait(batch)
                 self._pool_tasks += len(batch.tasks)
                 return results
             except (BrokenProcessPool, CancelledError) as exc:

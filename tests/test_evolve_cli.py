@@ -222,6 +222,27 @@ def test_batches_in_flight_survive_a_worker_death_in_an_earlier_one(tmp_path, ma
     assert np.array_equal(np.concatenate(out_second), episode.evaluate_chunk(spec, genomes[4:]))
 
 
+def test_a_future_a_broken_pool_never_resolves_is_redone(make_spec, random_genome):
+    """CPython 3.11's pool can break while work is submitted and leave that work's future pending
+    forever; a batch waiting on it is redone on a new pool instead of hanging. The race is too rare
+    to provoke, so its outcome is set up: a batch on a real pool with one future that nothing will
+    ever resolve, on a pool marked broken as terminate_broken marks it."""
+    from concurrent.futures import Future
+
+    spec = make_spec(episode={"steps": 60})
+    genomes = np.array([random_genome(seed=s) for s in range(4)])
+    ex = LocalExecutor(2)
+    try:
+        batch = ex.submit(episode.evaluate_chunk, [(spec, genomes[:2]), (spec, genomes[2:])])
+        batch.futures[1] = Future()  # never resolved
+        batch.pool._broken = "a child process terminated abruptly"
+        out = batch.result()
+    finally:
+        ex.close()
+    assert ex.restarts == 1
+    assert np.array_equal(np.concatenate(out), episode.evaluate_chunk(spec, genomes))
+
+
 def test_longest_first_sending_changes_no_result(make_spec, random_genome):
     spec = make_spec(episode={"steps": 120}, run={"chunk_size": 2})
     genomes = np.array([random_genome(seed=s) for s in range(7)])

@@ -77,7 +77,14 @@ def start_cli(exe: Path, *args: str, sigint: bool = False) -> subprocess.Popen:
 
 
 def finish(proc: subprocess.Popen) -> subprocess.CompletedProcess:
-    out, err = proc.communicate(timeout=TIMEOUT)
+    try:
+        out, err = proc.communicate(timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGUSR1)  # the CLI prints every thread's stack (faulthandler)
+        time.sleep(1)
+        os.killpg(proc.pid, signal.SIGKILL)
+        out, err = proc.communicate()
+        pytest.fail(f"bipedga did not finish in {TIMEOUT} s; its threads then:\n{err}\nits output:\n{out}")
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
 
 
