@@ -16,8 +16,9 @@ def test_quick_benchmark_reports_every_figure_consistently(repo):
     out = json.loads(res.stdout)
     rates = ["physics_steps_per_s", "episode_steps_per_s", "evolve_evals_per_s_1_worker",
              "evolve_evals_per_s_2_workers", "setup_s_per_eval", "rss_mb_after_200", "rss_mb_after_2000",
-             "read_floor_steps_per_s"]
-    ratios = ["episode_vs_physics", "speedup_2_workers", "setup_fraction", "rss_growth_mb", "read_floor_vs_physics"]
+             "read_floor_steps_per_s", "python_loop_steps_per_s"]
+    ratios = ["episode_vs_physics", "speedup_2_workers", "setup_fraction", "rss_growth_mb", "read_floor_vs_physics",
+              "python_loop_vs_physics"]
     for key in rates + ratios:
         assert isinstance(out[key], float) and math.isfinite(out[key]), key
     for key in rates:
@@ -28,4 +29,6 @@ def test_quick_benchmark_reports_every_figure_consistently(repo):
     assert out["speedup_2_workers"] == out["evolve_evals_per_s_2_workers"] / out["evolve_evals_per_s_1_worker"]
     assert out["rss_growth_mb"] == out["rss_mb_after_2000"] - out["rss_mb_after_200"]
     assert out["read_floor_vs_physics"] == out["read_floor_steps_per_s"] / out["physics_steps_per_s"]
+    assert out["python_loop_vs_physics"] == out["python_loop_steps_per_s"] / out["physics_steps_per_s"]
+    assert isinstance(out["compiled_loop"], bool)  # which loop "episode" measured
     assert out["setup_fraction"] == out["setup_s_per_eval"] / (2000 / out["episode_steps_per_s"])
