@@ -181,10 +181,14 @@ class LocalExecutor:
 
     @staticmethod
     def _wait(batch: _PoolBatch) -> list[Any]:
-        """The batch's results, in order. On CPython 3.11 a pool that breaks while work is being
-        submitted to it can leave a future that is never resolved (terminate_broken fails pending
-        work without the submit lock): a future still pending on a pool known to be broken is
-        taken as broken too, rather than waited for forever."""
+        """The batch's results, in order, or BrokenProcessPool if the pool broke, also where
+        CPython 3.11's pool itself would wait forever:
+        - a worker killed while sending its result leaves half a message in the result pipe,
+          and the pool's manager thread blocks reading the rest (the other workers hold the pipe
+          open), so it never sees the death (found in a hung test run);
+        - work submitted as the pool breaks can keep a future that is never resolved
+          (terminate_broken fails pending work without the submit lock).
+        So a wait checks twice a second for a dead worker or a broken pool."""
         while True:
             done, pending = wait(batch.futures, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
             for f in batch.futures:  # the first failure in task order, as f.result() would give
@@ -192,8 +196,9 @@ class LocalExecutor:
                     return [f.result()]  # raises
             if not pending:
                 return [f.result() for f in batch.futures]
-            if getattr(batch.pool, "_broken", False):
-                raise BrokenProcessPool("the pool broke with work still pending")
+            workers = list((getattr(batch.pool, "_processes", None) or {}).values())
+            if getattr(batch.pool, "_broken", False) or any(p.exitcode is not None for p in workers):
+                raise BrokenProcessPool("a worker died with work still pending")
 
     def _collect(self, batch: _PoolBatch) -> list[Any]:
         failures = 0

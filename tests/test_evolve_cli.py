@@ -7,7 +7,9 @@ import hashlib
 import io
 import os
 import shutil
+import struct
 import subprocess
+import sys
 from pathlib import Path
 
 import h5py
@@ -220,6 +222,33 @@ def test_batches_in_flight_survive_a_worker_death_in_an_earlier_one(tmp_path, ma
     assert ex.restarts == 1 and os.path.exists(marker)
     assert np.array_equal(np.concatenate(out_first), episode.evaluate_chunk(spec, genomes[:4]))
     assert np.array_equal(np.concatenate(out_second), episode.evaluate_chunk(spec, genomes[4:]))
+
+
+def die_sending_result(marker: str, spec, genomes):
+    """Dies the first time it runs after writing the start of a result to the pool's result pipe,
+    as a worker killed while sending one does: the pool's own manager thread then waits for the
+    rest of the message forever, because the other workers hold the pipe open."""
+    if not os.path.exists(marker):
+        Path(marker).write_text("died")
+        frame = sys._getframe()
+        while "result_queue" not in frame.f_locals:  # concurrent.futures.process._process_worker
+            frame = frame.f_back
+        os.write(frame.f_locals["result_queue"]._writer.fileno(), struct.pack("!i", 1000) + b"half a result")
+        os._exit(1)
+    return episode.evaluate_chunk(spec, genomes)
+
+
+def test_a_worker_killed_while_sending_its_result_is_survived(tmp_path, make_spec, random_genome):
+    spec = make_spec(episode={"steps": 60})
+    genomes = np.array([random_genome(seed=s) for s in range(4)])
+    marker = str(tmp_path / "died")
+    ex = LocalExecutor(2)
+    try:
+        out = ex.map(die_sending_result, [(marker, spec, genomes[:2]), (marker, spec, genomes[2:])])
+    finally:
+        ex.close()
+    assert ex.restarts == 1 and os.path.exists(marker)
+    assert np.array_equal(np.concatenate(out), episode.evaluate_chunk(spec, genomes))
 
 
 def test_a_future_a_broken_pool_never_resolves_is_redone(make_spec, random_genome):
