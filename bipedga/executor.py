@@ -156,11 +156,18 @@ class LocalExecutor:
             return
         # No public way to stop busy workers before Python 3.14 (ProcessPoolExecutor.kill_workers).
         processes = list((getattr(pool, "_processes", None) or {}).values())
+        results = getattr(pool, "_result_queue", None)  # shutdown() drops it
         pool.shutdown(wait=False, cancel_futures=True)
         for p in processes:
             p.kill()
         for p in processes:
             p.join()
+        # The pool's manager thread may be blocked on half a result from a worker killed while
+        # sending it (see _wait); with every worker gone, closing this process's own write end of
+        # the pipe (CPython never writes to it here) ends that read, so the thread finishes and
+        # the interpreter, which joins it at exit, does not hang.
+        if results is not None:
+            results._writer.close()
 
     def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
         return self.submit(fn, tasks).result()

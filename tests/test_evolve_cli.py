@@ -10,6 +10,7 @@ import shutil
 import struct
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import h5py
@@ -249,6 +250,13 @@ def test_a_worker_killed_while_sending_its_result_is_survived(tmp_path, make_spe
         ex.close()
     assert ex.restarts == 1 and os.path.exists(marker)
     assert np.array_equal(np.concatenate(out), episode.evaluate_chunk(spec, genomes))
+    # No pool thread is left blocked on the half result: the interpreter joins them at exit.
+    from concurrent.futures.process import _ExecutorManagerThread
+
+    for t in threading.enumerate():
+        if isinstance(t, _ExecutorManagerThread):
+            t.join(timeout=10)
+            assert not t.is_alive(), "a pool's manager thread is still blocked: the process would hang at exit"
 
 
 def test_a_future_a_broken_pool_never_resolves_is_redone(make_spec, random_genome):
