@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# How everything in results/ was made (about 4 hours of 2 cores in all). Run from the repository root.
+# How everything in results/ was made (about 5 hours of 2 cores in all). Run from the repository root.
 # `resume --generations N` extends a finished run bit for bit as if N had been asked for from the start.
 set -euo pipefail
 B=.venv/bin/bipedga
@@ -10,6 +10,12 @@ done
 for c in decoupled global_sensing decoupled_rear_foot monolithic coupled both_sides; do
   $B resume results/$c --generations 100
 done
+# The two main conditions extended to the paper's 300 generations (session 3, with the compiled
+# step loop: the same results, about 45 minutes each on one worker, both side by side).
+for c in decoupled global_sensing; do
+  $B resume results/$c --generations 300 --workers 1 &
+done
+wait
 # The paper's table, the statistics across conditions, and the figures of each condition.
 ALL="results/decoupled results/global_sensing results/monolithic results/both_sides results/coupled results/decoupled_rear_foot"
 $B report $ALL --paper --out results

@@ -42,9 +42,10 @@ episode:
   max_yaw: 0.9
   fall_height: null
   airborne_check_from: 10
+  fitness: waist
 ga:
   population: 100
-  generations: 100
+  generations: 300
   keep_fraction: 0.5
   crossover_fraction: 0.25
   tournament_size: 3
@@ -54,7 +55,7 @@ ga:
 run:
   seed: 2003
   replicates: 6
-  workers: 2
+  workers: 1
   executor: local
   scheduler: null
   chunk_size: 2
