@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml setup.py bipedga/_loop.c
 
 install: $(STAMP)  ## create .venv and install bipedga with its test extras
 
-demo: $(STAMP)  ## evolve the quick demo experiment (about 2 minutes on 2 cores), then plot it
+demo: $(STAMP)  ## evolve the quick demo experiment (about 30 s on 2 cores), then plot it
 	$(BIN)/bipedga evolve experiments/quick.yaml --out runs/quick --overwrite
 	$(BIN)/bipedga plot runs/quick --out runs/quick/figures
 
