@@ -55,6 +55,16 @@ _INPUT_LAYOUT = {ctl.Controller.decoupled: 0, ctl.Controller.coupled: 0, ctl.Con
                  ctl.Controller.both_sides: 2, ctl.Controller.monolithic: 3}  # how _loop.c fills the inputs (ARCH_*)
 
 
+def _fitness(reason: int, rear_foot: bool, x0: float, x_end: float, feet0_x, feet_end_x) -> float:
+    """The episode's fitness from where it started and ended: the waist's (or with `rear_foot`
+    the rear foot's) forward distance, 0 for an unstable episode. Both loops end here."""
+    if reason == UNSTABLE:
+        return 0.0
+    if rear_foot:
+        return float(np.min(np.asarray(feet_end_x) - np.asarray(feet0_x)))
+    return float(x_end - x0)
+
+
 def yaw_of(q: tuple[float, float, float, float]) -> float:
     """Heading of the waist in the transverse (ground) plane, rad.
 
@@ -108,13 +118,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             net.w_hidden, net.w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
             kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
             arch.uses_global_sensors or rear_foot)
-        if reason == UNSTABLE:
-            fitness = 0.0
-        elif rear_foot:
-            fitness = float(np.min(np.array(feet_end) - np.array(feet0)))
-        else:
-            fitness = float(x_end - x0)
-        return EpisodeResult(fitness, steps_run, reason, None)
+        return EpisodeResult(_fitness(reason, rear_foot, x0, x_end, feet0, feet_end), steps_run, reason, None)
 
     state = world.read(record)
     x0 = state.position[0]
@@ -199,12 +203,8 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             break
 
     steps_run = t + 1 if n_steps > 0 else 0
-    if reason == UNSTABLE:
-        fitness = 0.0
-    elif rear_foot:
-        fitness = float(np.min(world.foot_positions()[:, 0] - feet0[:, 0]))
-    else:
-        fitness = float(state.position[0] - x0)
+    feet_end = world.foot_positions()[:, 0] if rear_foot and reason != UNSTABLE else None
+    fitness = _fitness(reason, rear_foot, x0, state.position[0], None if feet0 is None else feet0[:, 0], feet_end)
     if record:
         traj = {k: v[:steps_run] for k, v in traj.items()}
         traj["hidden"] = hidden_log[:steps_run]

@@ -32,6 +32,7 @@ FORMAT = "bipedga-run"
 FORMAT_VERSION = 1
 STOP_REASON_NAMES = ("completed", "fall", "twist", "airborne", "unstable")
 _COMPRESS = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
+_COMPRESS_ABOVE = 64  # elements: smaller trajectory arrays are stored as they are
 
 
 #: What h5py raises when HDF5 fails underneath (a full disk shows up as either, depending on the call).
@@ -167,7 +168,7 @@ class PackedArray:
 
 def pack_trajectory(trajectory: dict[str, np.ndarray]) -> dict[str, np.ndarray | PackedArray]:
     """The trajectory with every array that _write_trajectory would compress already compressed."""
-    return {name: PackedArray.of(v) if np.asarray(v).size > 64 else v for name, v in trajectory.items()}
+    return {name: PackedArray.of(v) if np.asarray(v).size > _COMPRESS_ABOVE else v for name, v in trajectory.items()}
 
 
 def _write_trajectory(group: h5py.Group, trajectory: dict[str, np.ndarray | PackedArray]) -> None:
@@ -177,7 +178,7 @@ def _write_trajectory(group: h5py.Group, trajectory: dict[str, np.ndarray | Pack
             ds.id.write_direct_chunk((0,) * len(values.shape), values.data)
             continue
         values = np.asarray(values)
-        kw = _COMPRESS if values.size > 64 else {}
+        kw = _COMPRESS if values.size > _COMPRESS_ABOVE else {}
         group.create_dataset(name, data=values, **kw)
     group.attrs["joint_names"] = list(JOINT_NAMES)
     group.attrs["foot_names"] = ["left", "right"]

@@ -194,19 +194,6 @@ def die_once_then_evaluate(marker: str, spec, genomes):
     return episode.evaluate_chunk(spec, genomes)
 
 
-def test_worker_death_is_survived_with_identical_results(tmp_path, make_spec, random_genome):
-    spec = make_spec(episode={"steps": 60})
-    genomes = np.array([random_genome(seed=s) for s in range(4)])
-    marker = str(tmp_path / "died")
-    ex = LocalExecutor(2)
-    try:
-        out = ex.map(die_once_then_evaluate, [(marker, spec, genomes[:2]), (marker, spec, genomes[2:])])
-    finally:
-        ex.close()
-    assert ex.restarts == 1 and os.path.exists(marker)
-    assert np.array_equal(np.concatenate(out), episode.evaluate_chunk(spec, genomes))
-
-
 def test_batches_in_flight_survive_a_worker_death_in_an_earlier_one(tmp_path, make_spec, random_genome):
     """Two batches submitted before either is collected: the first kills its worker, which breaks
     the pool under the second too; both still return exactly the results of a plain evaluation."""
@@ -239,18 +226,19 @@ def die_sending_result(marker: str, spec, genomes):
     return episode.evaluate_chunk(spec, genomes)
 
 
-def test_a_worker_killed_while_sending_its_result_is_survived(tmp_path, make_spec, random_genome):
+@pytest.mark.parametrize("die", [die_once_then_evaluate, die_sending_result], ids=["killed", "killed_while_sending"])
+def test_worker_death_is_survived_with_identical_results(tmp_path, make_spec, random_genome, die):
     spec = make_spec(episode={"steps": 60})
     genomes = np.array([random_genome(seed=s) for s in range(4)])
     marker = str(tmp_path / "died")
     ex = LocalExecutor(2)
     try:
-        out = ex.map(die_sending_result, [(marker, spec, genomes[:2]), (marker, spec, genomes[2:])])
+        out = ex.map(die, [(marker, spec, genomes[:2]), (marker, spec, genomes[2:])])
     finally:
         ex.close()
     assert ex.restarts == 1 and os.path.exists(marker)
     assert np.array_equal(np.concatenate(out), episode.evaluate_chunk(spec, genomes))
-    # No pool thread is left blocked on the half result: the interpreter joins them at exit.
+    # No pool thread is left blocked (on half a result): the interpreter joins them at exit.
     from concurrent.futures.process import _ExecutorManagerThread
 
     for t in threading.enumerate():
