@@ -4,11 +4,9 @@ The extension is optional: without a C compiler bipedga installs and runs the sa
 in Python (episode.evaluate's loop), only slower.
 """
 
-import numpy
 from setuptools import Extension, setup
 
 setup(ext_modules=[Extension("bipedga._loop", ["bipedga/_loop.c"], optional=True,
-                             include_dirs=[numpy.get_include()],
                              # No fused multiply-add: the loop must round like the Python loop it mirrors.
                              extra_compile_args=["-O2", "-ffp-contract=off", "-fno-fast-math"],
                              libraries=["dl", "m"])])

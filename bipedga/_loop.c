@@ -4,25 +4,22 @@
  * Why: a step of the Python loop is ~46 us of physics and ~21 us of Python around it (three
  * PyBullet queries that build tuples, two tiny matrix products, a dozen numpy calls). Here the
  * queries go straight to PyBullet's C API (exported by the pybullet module itself), one state
- * request serves joints, waist and feet, and the network runs numpy's own inner loops.
+ * request serves joints, waist and feet.
  *
  * Bit for bit the Python loop's results, by construction:
  * - PyBullet: the same commands with the same arguments as pybullet.c's setJointMotorControlArray
  *   (VELOCITY_CONTROL: desired velocity, kd 1.0, maximum force), stepSimulation, getJointStates /
  *   getBasePositionAndOrientation / getLinkStates (b3RequestActualStateCommandInit, no flags, which
  *   only copies state out) and getContactPoints(bodyA, bodyB).
- * - The network: np.matmul and np.tanh are called through the very inner loops numpy picks for
- *   float64 (the ufuncs' first 'dd->d' / 'd->d' loops, handed in by Python), with the operand
- *   layouts of Network.step, so BLAS and numpy's SIMD tanh compute exactly what they compute there.
+ * - The network: controller.ordered_dot's sums in its order, and the C library's scalar tanh,
+ *   which Network.step calls through math.tanh (no BLAS, no numpy SIMD tanh: both differ in
+ *   the last bit between CPUs, so results would depend on the machine).
  * - Scalar arithmetic: one IEEE double operation per Python operation, left to right; built
  *   with -ffp-contract=off so no multiply-add is fused.
  * tests/test_loop.py checks the two loops against each other on every architecture.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
-#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
-#include <numpy/arrayobject.h>
-#include <numpy/ufuncobject.h>
 #include <dlfcn.h>
 #include <math.h>
 #include <string.h>
@@ -100,40 +97,10 @@ static struct {
     int bound;
 } api;
 
-/* numpy's float64 inner loops and their data pointers. */
-static PyUFuncGenericFunction matmul_loop, tanh_loop;
-static void *matmul_data, *tanh_data;
-
-/* The ufunc's first loop whose operands are all float64: the one numpy's type resolution picks
- * for float64 arrays (a linear search of the registered loops, first match wins). */
-static int float64_loop(PyObject *obj, const char *name, PyUFuncGenericFunction *loop, void **data)
-{
-    if (!PyObject_TypeCheck(obj, &PyUFunc_Type)) {
-        PyErr_Format(PyExc_TypeError, "%s is not a numpy ufunc", name);
-        return 0;
-    }
-    PyUFuncObject *u = (PyUFuncObject *)obj;
-    for (int i = 0; i < u->ntypes; i++) {
-        int all = 1;
-        for (int k = 0; k < u->nargs; k++)
-            all &= u->types[i * u->nargs + k] == NPY_DOUBLE;
-        if (all) {
-            *loop = u->functions[i];
-            *data = u->data[i];
-            return 1;
-        }
-    }
-    PyErr_Format(PyExc_RuntimeError, "%s has no float64 loop", name);
-    return 0;
-}
-
 static PyObject *bind(PyObject *self, PyObject *args)
 {
     const char *path;
-    PyObject *mm, *th;
-    if (!PyArg_ParseTuple(args, "sOO", &path, &mm, &th))
-        return NULL;
-    if (!float64_loop(mm, "matmul", &matmul_loop, &matmul_data) || !float64_loop(th, "tanh", &tanh_loop, &tanh_data))
+    if (!PyArg_ParseTuple(args, "s", &path))
         return NULL;
     void *lib = dlopen(path, RTLD_NOW | RTLD_NOLOAD);
     if (lib == NULL) {
@@ -196,6 +163,7 @@ typedef struct {
     int body, ground;
     int joints[6], dofs[6], feet[2];
     int need_feet;
+    double touch_tolerance; /* a contact point further apart than this is not a touch */
     /* after a read */
     double angles[6], pos[3], orn[4], feet_x[2];
     int contact[2];
@@ -236,6 +204,8 @@ static int read_state(Robot *r)
     api.contact_info(r->sm, &ci);
     r->contact[0] = r->contact[1] = 0;
     for (int i = 0; i < ci.m_numContactPoints; i++) {
+        if (ci.m_contactPointData[i].m_contactDistance > r->touch_tolerance)
+            continue;
         int link = ci.m_contactPointData[i].m_linkIndexA;
         if (link == r->feet[0])
             r->contact[0] = 1;
@@ -251,20 +221,24 @@ static double yaw_of(const double q[4])
     return atan2(2.0 * (w * z - x * y), 1.0 - 2.0 * (x * x + z * z));
 }
 
-/* C = A @ B for C-contiguous (m, k) and (k, p), through numpy's matmul loop. */
-static void matmul(double *a, double *b, double *c, npy_intp m, npy_intp k, npy_intp p)
+/* C = A @ B for C-contiguous (m, k) and (k, p), summed over k in order (controller.ordered_dot):
+ * one rounding per multiply and per add, so every IEEE machine gives the same bits. */
+static void matmul(const double *a, const double *b, double *c, int m, int k, int p)
 {
-    char *args[3] = {(char *)a, (char *)b, (char *)c};
-    npy_intp dims[4] = {1, m, k, p}; /* outer loop of 1; core dimensions n, k, m of (n?,k),(k,m?)->(n?,m?) */
-    npy_intp steps[9] = {0, 0, 0, k * 8, 8, p * 8, 8, p * 8, 8};
-    matmul_loop(args, dims, steps, matmul_data);
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < p; j++) {
+            double acc = a[i * k] * b[j];
+            for (int l = 1; l < k; l++)
+                acc += a[i * k + l] * b[l * p + j];
+            c[i * p + j] = acc;
+        }
 }
 
-static void vtanh(double *in, double *out, npy_intp n)
+/* The C library's scalar tanh, as controller._tanh_into calls it through Python's math.tanh. */
+static void vtanh(const double *in, double *out, int n)
 {
-    char *args[2] = {(char *)in, (char *)out};
-    npy_intp steps[2] = {8, 8};
-    tanh_loop(args, &n, steps, tanh_data);
+    for (int i = 0; i < n; i++)
+        out[i] = tanh(in[i]);
 }
 
 static int buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *name)
@@ -281,21 +255,23 @@ static int buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *name
 
 /* run(client, body, ground, joints, dofs, feet, arch, n_nets, n_inputs, n_hidden, cross,
  *     w_hidden, w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
- *     kp, max_torque, min_z, max_yaw, n_steps, n_initial, airborne_from, need_feet)
+ *     kp, max_torque, min_z, max_yaw, n_steps, n_initial, airborne_from, need_feet,
+ *     position_input_scale, touch_tolerance)
  * -> (steps_run, stop_reason, x0, x_end, (foot0_x left, right), (foot_x left, right))
- * Feet are read only with need_feet (global sensing); otherwise their entries are nan. */
+ * Feet are read only with need_feet (global sensing, a feet fitness); otherwise their entries are nan. */
 static PyObject *run(PyObject *self, PyObject *args)
 {
     unsigned long long client;
     int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet;
     int joints[6], dofs[6], feet[2];
     PyObject *o_wh, *o_wo, *o_init, *o_sg, *o_so, *o_mg, *o_mo;
-    double kp, tau, min_z, max_yaw;
-    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOddddiiip", &client, &body, &ground,
+    double kp, tau, min_z, max_yaw, pos_scale, touch_tol;
+    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOddddiiipdd", &client, &body, &ground,
                           &joints[0], &joints[1], &joints[2], &joints[3], &joints[4], &joints[5],
                           &dofs[0], &dofs[1], &dofs[2], &dofs[3], &dofs[4], &dofs[5], &feet[0], &feet[1],
                           &arch, &n_nets, &n_in, &h, &cross, &o_wh, &o_wo, &o_init, &o_sg, &o_so, &o_mg, &o_mo,
-                          &kp, &tau, &min_z, &max_yaw, &n_steps, &n_initial, &airborne_from, &need_feet))
+                          &kp, &tau, &min_z, &max_yaw, &n_steps, &n_initial, &airborne_from, &need_feet,
+                          &pos_scale, &touch_tol))
         return NULL;
     if (!api.bound) {
         PyErr_SetString(PyExc_RuntimeError, "bind() first");
@@ -323,7 +299,8 @@ static PyObject *run(PyObject *self, PyObject *args)
     double *w_hidden = b_wh.buf, *w_output = b_wo.buf, *initial = b_init.buf;
     double *sg = b_sg.buf, *so = b_so.buf, *mg = b_mg.buf, *mo = b_mo.buf;
 
-    Robot r = {.sm = (b3Handle)(uintptr_t)client, .body = body, .ground = ground, .need_feet = need_feet};
+    Robot r = {.sm = (b3Handle)(uintptr_t)client, .body = body, .ground = ground, .need_feet = need_feet,
+               .touch_tolerance = touch_tol};
     memcpy(r.joints, joints, sizeof joints);
     memcpy(r.dofs, dofs, sizeof dofs);
     memcpy(r.feet, feet, sizeof feet);
@@ -373,10 +350,12 @@ static PyObject *run(PyObject *self, PyObject *args)
                     double d = fabs(yaw - yaw0);
                     double wo = max_yaw < d ? max_yaw : d; /* Python's min(d, max_yaw) */
                     double wp = r.pos[0] - x0;
+                    wp *= pos_scale;
                     for (int i = 0; i < 2; i++) {
+                        double fp = r.feet_x[i] - feet0[i];
                         z[i][4] = wo;
                         z[i][5] = wp;
-                        z[i][6] = r.feet_x[i] - feet0[i];
+                        z[i][6] = fp * pos_scale;
                     }
                 } else if (arch == ARCH_BOTH_SIDES) {
                     for (int j = 0; j < 4; j++) {
@@ -457,7 +436,7 @@ static PyObject *run(PyObject *self, PyObject *args)
 }
 
 static PyMethodDef methods[] = {
-    {"bind", bind, METH_VARARGS, "bind(pybullet_library_path, numpy.matmul, numpy.tanh)"},
+    {"bind", bind, METH_VARARGS, "bind(pybullet_library_path)"},
     {"num_joints", num_joints, METH_VARARGS, "num_joints(client_handle, body): b3GetNumJoints, to check a handle"},
     {"run", run, METH_VARARGS, "One evaluation's step loop; see the comment above run() in _loop.c."},
     {NULL, NULL, 0, NULL},
@@ -467,6 +446,5 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_loop", "The evaluat
 
 PyMODINIT_FUNC PyInit__loop(void)
 {
-    import_umath(); /* numpy's ufunc C API, for PyUFunc_Type */
     return PyModule_Create(&module);
 }

@@ -20,6 +20,7 @@ Genome layout (length L = weights + 3 + 6):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -224,12 +225,39 @@ class Network:
         z[:, n + 1 : n + 1 + h] = self._zh[:, :-1]
         if self.arch.cross:
             z[:, n + 1 + h :] = self._zh[::-1, :-1]
-        # In place on kept buffers, without temporaries: a step is dominated by call overheads.
         a = self._a
-        np.matmul(z, self.w_hidden, out=a)
-        np.tanh(a, out=self._zh[:, :-1])
-        out = self._zh @ self.w_output
-        return np.tanh(out, out=out).reshape(-1)
+        ordered_dot(z, self.w_hidden, a)
+        _tanh_into(a, self._zh[:, :-1])
+        out = np.empty((self.arch.n_nets, self.w_output.shape[1]))
+        ordered_dot(self._zh, self.w_output, out)
+        _tanh_into(out, out)
+        return out.reshape(-1)
+
+
+def ordered_dot(z: np.ndarray, w: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """out = z @ w, summed over k = 0, 1, ... in that order with one rounding per multiply and add.
+
+    Why not np.matmul: BLAS picks a kernel for the CPU it runs on, and kernels sum in orders
+    of their own (with fused multiply-adds on some), so the same genome gave other bits on
+    another machine (the monolithic champions of results/previous_defaults, measured). Every
+    operation here is correctly rounded, so the result is the same on every IEEE machine, and
+    the compiled loop (bipedga/_loop.c) does exactly these operations.
+    """
+    np.multiply(z[:, :1], w[0], out=out)
+    for k in range(1, w.shape[0]):
+        out += z[:, k : k + 1] * w[k]
+    return out
+
+
+def _tanh_into(a: np.ndarray, out: np.ndarray) -> None:
+    """out = tanh(a) by the C library's scalar tanh, as the compiled loop computes it (numpy's
+    vectorised tanh differs in the last bit between CPU generations)."""
+    flat_in, flat_out = a.reshape(-1), out.reshape(-1) if out.flags.c_contiguous else None
+    values = [math.tanh(v) for v in flat_in.tolist()]
+    if flat_out is not None:
+        flat_out[:] = values
+    else:
+        out[...] = np.reshape(values, out.shape)
 
 
 def to_range(values: np.ndarray, ranges: np.ndarray) -> np.ndarray:

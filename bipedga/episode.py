@@ -55,14 +55,18 @@ _INPUT_LAYOUT = {ctl.Controller.decoupled: 0, ctl.Controller.coupled: 0, ctl.Con
                  ctl.Controller.both_sides: 2, ctl.Controller.monolithic: 3}  # how _loop.c fills the inputs (ARCH_*)
 
 
-def _fitness(reason: int, rear_foot: bool, x0: float, x_end: float, feet0_x, feet_end_x) -> float:
-    """The episode's fitness from where it started and ended: the waist's (or with `rear_foot`
-    the rear foot's) forward distance, 0 for an unstable episode. Both loops end here."""
+def _fitness(reason: int, measure: str, x0: float, x_end: float, feet0_x, feet_end_x) -> float:
+    """The episode's fitness from where it started and ended: the forward distance of the point
+    spec.episode.fitness names (waist, the feet's mean, the rear foot), 0 for an unstable
+    episode. Both loops end here."""
     if reason == UNSTABLE:
         return 0.0
-    if rear_foot:
-        return float(np.min(np.asarray(feet_end_x) - np.asarray(feet0_x)))
-    return float(x_end - x0)
+    if measure == "waist":
+        return float(x_end - x0)
+    moved = np.asarray(feet_end_x) - np.asarray(feet0_x)
+    if measure == "feet":
+        return float(0.5 * (moved[0] + moved[1]))
+    return float(np.min(moved))
 
 
 def yaw_of(q: tuple[float, float, float, float]) -> float:
@@ -83,12 +87,13 @@ def fall_height(spec: Spec) -> float:
 def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | None = None,
              world: World | None = None, disturbance: Disturbance | None = None,
              on_step=None) -> EpisodeResult:
-    """Simulate one genome; fitness is the forward distance (ul) along the initial heading of the waist (or rear foot, spec.episode.fitness)."""
+    """Simulate one genome; fitness is the forward distance (ul) along the initial heading of the point spec.episode.fitness names."""
     arch = ctl.architecture(spec.controller)
     parts = ctl.split_genome(genome, spec.controller)
     morph = morphology_from_genes(parts.morphology, spec.body)
     ranges = joint_ranges(spec.body)
-    net = ctl.Network(arch, parts.weights)
+    # weight = gene x scale: exact for the legacy scale 1, so stored runs replay bit for bit.
+    net = ctl.Network(arch, parts.weights * spec.network.weight_scale)
     initial_targets = ctl.to_range(parts.initial, ranges)
     n_steps = spec.episode.steps if steps is None else steps
     ep = spec.episode
@@ -104,9 +109,16 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     # The sensor and motor maps are linear; precomputed so a step costs few small-array operations.
     lo, hi = ranges[:, 0], ranges[:, 1]
     sense_gain, sense_offset = 2.0 / (hi - lo), -1.0 - 2.0 * lo / (hi - lo)
-    motor_gain = 0.5 * (hi - lo)
-    motor_offset = lo + motor_gain
-    rear_foot = ep.fitness == "rear_foot"
+    if spec.actuator.output_map == "range":
+        motor_gain = 0.5 * (hi - lo)
+        motor_offset = lo + motor_gain
+    else:  # a pure scale: output 0 is the joint at 0 (straight), and targets may lie past a stop
+        motor_gain = np.maximum(np.abs(lo), np.abs(hi))
+        motor_offset = np.zeros(6)
+    measure = ep.fitness
+    feet_fitness = measure != "waist"
+    pos_scale = spec.network.position_input_scale
+    tol = ep.touch_tolerance
 
     # Evaluations that record nothing and see no disturbance, nearly all of evolution's, run the
     # same loop compiled (bipedga/_loop.c) when it was built; the loop below is its reference.
@@ -117,14 +129,14 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             _INPUT_LAYOUT[arch.controller], arch.n_nets, arch.n_inputs, arch.n_hidden, arch.cross,
             net.w_hidden, net.w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
             kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
-            arch.uses_global_sensors or rear_foot)
-        return EpisodeResult(_fitness(reason, rear_foot, x0, x_end, feet0, feet_end), steps_run, reason, None)
+            arch.uses_global_sensors or feet_fitness, pos_scale, math.inf if tol is None else tol)
+        return EpisodeResult(_fitness(reason, measure, x0, x_end, feet0, feet_end), steps_run, reason, None)
 
     state = world.read(record)
     x0 = state.position[0]
     yaw0 = yaw_of(state.orientation)
     need_feet = arch.uses_global_sensors or record
-    feet0 = world.foot_positions() if need_feet or rear_foot else None
+    feet0 = world.foot_positions() if need_feet or feet_fitness else None
     traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
     hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
 
@@ -156,7 +168,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             touch[1] = 1.0 if state.contact[1] else -1.0
             if global_sensing:
                 wo = min(abs(yaw - yaw0), max_yaw)
-                x = inputs.fill(scaled, touch, wo, state.position[0] - x0, feet[:, 0] - feet0[:, 0])
+                x = inputs.fill(scaled, touch, wo, (state.position[0] - x0) * pos_scale, (feet[:, 0] - feet0[:, 0]) * pos_scale)
             else:
                 x = inputs.fill(scaled, touch)
             motor = net.step(x)
@@ -203,8 +215,8 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             break
 
     steps_run = t + 1 if n_steps > 0 else 0
-    feet_end = world.foot_positions()[:, 0] if rear_foot and reason != UNSTABLE else None
-    fitness = _fitness(reason, rear_foot, x0, state.position[0], None if feet0 is None else feet0[:, 0], feet_end)
+    feet_end = world.foot_positions()[:, 0] if feet_fitness and reason != UNSTABLE else None
+    fitness = _fitness(reason, measure, x0, state.position[0], None if feet0 is None else feet0[:, 0], feet_end)
     if record:
         traj = {k: v[:steps_run] for k, v in traj.items()}
         traj["hidden"] = hidden_log[:steps_run]

@@ -82,6 +82,7 @@ class World:
         self._removed = 0  # bodies removed since the last reset
         self._forces = [0.0] * 6  # the torque ceilings last sent, reused while unchanged
         self._native: int | None | bool = False  # C API handle, not looked up yet
+        self.touch_tolerance = math.inf  # set from the spec by build()
 
     # -- building -----------------------------------------------------------------
     def _urdf_file(self, urdf_text: str) -> str:
@@ -107,6 +108,8 @@ class World:
         """
         c = self.client
         ph = spec.physics
+        tol = spec.episode.touch_tolerance
+        self.touch_tolerance = math.inf if tol is None else tol
         if self.ground >= 0 and not visual_ground and not self._decorated and self._removed < RESET_EVERY:
             # The last episode's biped is removed and the plane kept: resetSimulation and a new
             # plane cost 1.2 ms, three times the loading of the biped. A removed body leaves no
@@ -184,7 +187,10 @@ class World:
         pos, orn = pb.getBasePositionAndOrientation(self.robot, physicsClientId=c)
         left = right = False
         fl, fr = self.feet
+        tol = self.touch_tolerance
         for cp in pb.getContactPoints(self.robot, self.ground, physicsClientId=c):
+            if cp[8] > tol:  # contactDistance: a point of the contact margin, not touching
+                continue
             if cp[3] == fl:
                 left = True
             elif cp[3] == fr:
@@ -296,7 +302,7 @@ def _compiled_loop():
         from bipedga import _loop
     except ImportError:
         return None
-    _loop.bind(pb.__file__, np.matmul, np.tanh)
+    _loop.bind(pb.__file__)
     return _loop
 
 

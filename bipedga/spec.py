@@ -68,6 +68,7 @@ class ActuatorSpec(_Section):
     """The torsional actuators of Eq. (1): velocity proportional to the angle error, torque capped."""
 
     kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s.")
+    output_map: Literal["range", "scale"] = Field("range", description="[U] How a motor output o in [-1, 1] becomes a desired angle: 'range', linearly onto the joint's range (o = 0 is its middle); or 'scale', the lab's later code, a pure scale o * max(|low|, |high|) (o = 0 is straight, and half of the knee's outputs press it against its straight stop). The paper: outputs 'are scaled to fit the range'.")
     max_torque: float = Field(45.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. Chosen (README, 'Which defaults are recovered'): the body cannot stand on one leg by force (the stance hip roll would need about 57) and must rock, yet open-loop hip sinusoids can walk about 10 ul in 2000 steps, the paper's scale.")
 
 
@@ -91,7 +92,15 @@ class EpisodeSpec(_Section):
     max_yaw: float = Field(0.9, gt=0, description="[P] Stop when the waist turns more than this from its initial heading, rad (a twist).")
     fall_height: float | None = Field(None, description="[P] Stop when the waist's centre of mass falls below this height, ul; default (null) is the initial knee height.")
     airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop).")
-    fitness: Literal["waist", "rear_foot"] = Field("waist", description="[P] What the fitness measures, forward along the initial heading (ul) at the end of the evaluation: 'waist', the paper's, the waist's centre of mass (so a forward fall pays about 3.4 ul); or 'rear_foot', not the paper's, the foot further back, which a fall barely moves and only stepping advances (a control, results/README.md).")
+    fitness: Literal["waist", "feet", "rear_foot"] = Field("waist", description="[P] Which point's forward travel along the initial heading (ul), at the end of the evaluation, is 'the distance the biped travelled': 'waist', the waist's centre of mass (a forward fall pays about 3 ul); 'feet', the mean of the two feet's centres (a reading of the same words: where the biped stands; a fall barely moves it); or 'rear_foot', the foot further back (a control, results/README.md).")
+    touch_tolerance: float | None = Field(1e-3, ge=0, le=1, description="[U] A foot touches the ground when one of its contact points lies closer than this, ul. PyBullet also reports points up to its contact margin (about 0.02) apart, which would let a hopping foot read as touching and pass the airborne stop; null counts every reported point (runs stored before this field).")
+
+
+class NetworkSpec(_Section):
+    """How genes become the networks' synaptic weights and what scale the inputs have."""
+
+    weight_scale: float = Field(1.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this. The paper bounds genome values, not weights; with weights in [-1, 1] and the sigmoid's slope of at most 1/2, a leg network is weak (shared/paper/PARAMETERS.md).")
+    position_input_scale: float = Field(1.0, gt=0, le=100, description="[P] Global sensing's WP and FP inputs are the forward positions (ul) times this; the paper: 'proportional to position without further normalisation' (1).")
 
 
 class GASpec(_Section):
@@ -152,6 +161,7 @@ class Spec(_Section):
     actuator: ActuatorSpec = Field(default_factory=ActuatorSpec, description="Actuators.")
     physics: PhysicsSpec = Field(default_factory=PhysicsSpec, description="World settings.")
     episode: EpisodeSpec = Field(default_factory=EpisodeSpec, description="One evaluation.")
+    network: NetworkSpec = Field(default_factory=NetworkSpec, description="Genes to weights, input scales.")
     ga: GASpec = Field(default_factory=GASpec, description="Genetic algorithm.")
     run: RunSpec = Field(default_factory=RunSpec, description="Replicates, seeds, executor.")
     record: RecordSpec = Field(default_factory=RecordSpec, description="What is stored.")
@@ -221,13 +231,35 @@ def load_spec(path: str | Path) -> Spec:
     return parse_spec(data, source=str(path))
 
 
+#: Fields added after runs were stored, with the value that reproduces those runs. A stored spec
+#: (every default written out at its time) that lacks one of them ran with this value.
+LEGACY_VALUES: dict[tuple[str, str], Any] = {
+    ("episode", "touch_tolerance"): None,
+    ("network", "weight_scale"): 1.0,
+    ("network", "position_input_scale"): 1.0,
+    ("actuator", "output_map"): "range",
+}
+
+
+def with_legacy_fields(data: Any) -> Any:
+    """A stored spec's mapping with every field it predates set to its legacy value."""
+    if not isinstance(data, dict):
+        return data
+    data = {k: dict(v) if isinstance(v, dict) else v for k, v in data.items()}
+    for (section, key), value in LEGACY_VALUES.items():
+        data.setdefault(section, {})
+        if isinstance(data[section], dict):
+            data[section].setdefault(key, value)
+    return data
+
+
 def spec_from_text(text: str, source: str = "spec") -> Spec:
-    """Parse a spec stored as YAML text (in an HDF5 attribute)."""
+    """Parse a spec stored as YAML text (in an HDF5 attribute); fields it predates take their legacy values."""
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError:
         raise BipedgaError(f"{source}: stored spec is not valid YAML") from None
-    return parse_spec(data, source=source)
+    return parse_spec(with_legacy_fields(data), source=source)
 
 
 def dump_spec(spec: Spec) -> str:

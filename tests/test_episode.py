@@ -281,19 +281,21 @@ def test_falling_backwards_is_negative(make_spec, make_genome):
     assert np.all(np.diff(r.trajectory["waist_position"][20:, 0]) <= 0)
 
 
-def test_rear_foot_fitness_does_not_pay_a_fall(make_spec, make_genome):
+@pytest.mark.parametrize("measure", ["rear_foot", "feet"])
+def test_feet_fitness_does_not_pay_a_fall(make_spec, make_genome, measure):
     """A hard forward shove topples the body: the waist travels about its height, the feet stay
-    behind. 'rear_foot' scores the foot further back at the end, so the fall pays (almost) nothing."""
+    behind. 'rear_foot' scores the foot further back at the end, 'feet' the feet's mean, so the
+    fall pays (almost) nothing. (The airborne stop is off: the shove lifts the feet as it topples.)"""
     push = episode.Disturbance(pushes={20: (3000.0, 0.0, 0.0)})
-    kw = dict(episode={"steps": 600, "initial_command_steps": 600})
+    kw = dict(episode={"steps": 600, "initial_command_steps": 600, "airborne_check_from": 600})
     waist = episode.evaluate(make_spec(**kw), make_genome(initial=STAND), record=True, disturbance=push)
-    foot = episode.evaluate(make_spec(episode={**kw["episode"], "fitness": "rear_foot"}), make_genome(initial=STAND),
+    foot = episode.evaluate(make_spec(episode={**kw["episode"], "fitness": measure}), make_genome(initial=STAND),
                             record=True, disturbance=push)
     assert waist.stop_name == foot.stop_name == "fall" and waist.steps == foot.steps
     assert waist.fitness > 1.5 and abs(foot.fitness) < 0.5 * waist.fitness
     start = episode.evaluate(make_spec(episode={"steps": 1}), make_genome(initial=STAND), record=True).trajectory
-    feet_x = foot.trajectory["foot_position"][-1, :, 0]
-    assert foot.fitness == pytest.approx(min(feet_x - start["foot_position"][0, :, 0]), abs=1e-3)
+    moved = foot.trajectory["foot_position"][-1, :, 0] - start["foot_position"][0, :, 0]
+    assert foot.fitness == pytest.approx(min(moved) if measure == "rear_foot" else moved.mean(), abs=1e-3)
 
 
 # -- bad genomes --------------------------------------------------------------------

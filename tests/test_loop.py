@@ -49,7 +49,7 @@ def test_pybullets_handles_are_found_in_its_symbol_table():
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
-@pytest.mark.parametrize("fitness", ["waist", "rear_foot"])
+@pytest.mark.parametrize("fitness", ["waist", "feet", "rear_foot"])
 def test_compiled_and_python_loops_agree(make_spec, random_genome, python_world, controller, fitness):
     """Random genomes (they fall, twist or run out of steps at every step count) and a stander, every architecture."""
     if sim.LOOP is None:
@@ -76,7 +76,7 @@ def test_compiled_loop_on_an_unstable_episode(make_spec, python_world):
 
 def test_committed_champions_replay_through_the_compiled_loop():
     """Every committed champion of results/ (evolved with the Python loop) gives its stored figures again."""
-    files = sorted(REPO.glob("results/*/replicate-*/best.h5"))
+    files = sorted(REPO.glob("results/**/best.h5"))
     if not files:
         pytest.skip("no committed results")
     for path in files:
