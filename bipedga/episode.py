@@ -66,6 +66,8 @@ def _fitness(reason: int, measure: str, x0: float, x_end: float, feet0_x, feet_e
     moved = np.asarray(feet_end_x) - np.asarray(feet0_x)
     if measure == "feet":
         return float(0.5 * (moved[0] + moved[1]))
+    if measure == "rearmost":
+        return float(min(x_end - x0, moved[0], moved[1]))
     return float(np.min(moved))
 
 

@@ -281,7 +281,7 @@ def test_falling_backwards_is_negative(make_spec, make_genome):
     assert np.all(np.diff(r.trajectory["waist_position"][20:, 0]) <= 0)
 
 
-@pytest.mark.parametrize("measure", ["rear_foot", "feet"])
+@pytest.mark.parametrize("measure", ["rear_foot", "feet", "rearmost"])
 def test_feet_fitness_does_not_pay_a_fall(make_spec, make_genome, measure):
     """A hard forward shove topples the body: the waist travels about its height, the feet stay
     behind. 'rear_foot' scores the foot further back at the end, 'feet' the feet's mean, so the
@@ -295,7 +295,8 @@ def test_feet_fitness_does_not_pay_a_fall(make_spec, make_genome, measure):
     assert waist.fitness > 1.5 and abs(foot.fitness) < 0.5 * waist.fitness
     start = episode.evaluate(make_spec(episode={"steps": 1}), make_genome(initial=STAND), record=True).trajectory
     moved = foot.trajectory["foot_position"][-1, :, 0] - start["foot_position"][0, :, 0]
-    assert foot.fitness == pytest.approx(min(moved) if measure == "rear_foot" else moved.mean(), abs=1e-3)
+    expected = {"rear_foot": min(moved), "feet": moved.mean(), "rearmost": min(waist.fitness, *moved)}[measure]
+    assert foot.fitness == pytest.approx(expected, abs=1e-3)
 
 
 # -- bad genomes --------------------------------------------------------------------

@@ -49,7 +49,7 @@ def test_pybullets_handles_are_found_in_its_symbol_table():
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
-@pytest.mark.parametrize("fitness", ["waist", "feet", "rear_foot"])
+@pytest.mark.parametrize("fitness", ["waist", "feet", "rear_foot", "rearmost"])
 def test_compiled_and_python_loops_agree(make_spec, random_genome, python_world, controller, fitness):
     """Random genomes (they fall, twist or run out of steps at every step count) and a stander, every architecture."""
     if sim.LOOP is None:

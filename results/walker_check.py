@@ -1,0 +1,94 @@
+"""An independent stable-walker test (issue 13), written apart from bipedga.analysis on purpose.
+
+    .venv/bin/python results/walker_check.py RUN_DIR_OR_CHAMPION.h5... [--steps 5000] [--csv OUT.csv]
+
+Each champion (a run's replicate-*/best.h5, or a champion file) is re-run for --steps steps with
+its stored spec and classed. It is a walker when all of these hold:
+- the re-run completes (no fall, twist, airborne or unstable stop);
+- in the second half, each foot touches down at least MIN_TOUCHDOWNS times, where a touch-down
+  ends a lift of at least MIN_LIFT steps (a shorter lift is contact chatter, not a step);
+- in the second half, the feet switch at least MIN_SWITCHES times and at least half of
+  consecutive touch-downs are by alternate feet;
+- the waist gains at least MIN_GAIN ul forward in each quarter of the second half.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from bipedga import episode
+from bipedga.spec import spec_from_text
+from bipedga.store import read_champion
+
+MIN_LIFT = 3
+MIN_TOUCHDOWNS = 3
+MIN_SWITCHES = 10
+MIN_GAIN = 0.1
+
+
+def touchdowns(contact: np.ndarray) -> list[int]:
+    """Steps at which a foot comes down after a lift of at least MIN_LIFT steps."""
+    out, lifted = [], 0
+    for t, c in enumerate(contact):
+        if c:
+            if lifted >= MIN_LIFT:
+                out.append(t)
+            lifted = 0
+        else:
+            lifted += 1
+    return out
+
+
+def check(traj: dict[str, np.ndarray], stop: str, steps: int) -> tuple[bool, dict]:
+    n = len(traj["time"])
+    half = n // 2
+    contact = np.asarray(traj["foot_contact"], dtype=bool)
+    downs = [[t for t in touchdowns(contact[:, k]) if t >= half] for k in range(2)]
+    seq = [k for _, k in sorted((t, k) for k in range(2) for t in downs[k])]
+    switches = sum(1 for a, b in zip(seq, seq[1:]) if a != b)
+    x = np.asarray(traj["waist_position"])[:, 0]
+    quarters = np.linspace(half, n - 1, 5).astype(int)
+    gains = np.diff(x[quarters])
+    facts = {"stop": stop, "steps": n, "distance": float(x[-1] - x[0]), "touchdowns_2nd_half": (len(downs[0]), len(downs[1])),
+             "switches": switches, "min_quarter_gain": float(gains.min()) if len(gains) else float("nan")}
+    ok = (stop == "completed" and n == steps and min(len(d) for d in downs) >= MIN_TOUCHDOWNS
+          and switches >= MIN_SWITCHES and switches >= 0.5 * max(1, len(seq) - 1) and gains.min() >= MIN_GAIN)
+    return bool(ok), facts
+
+
+def champions(paths: list[str]) -> list[Path]:
+    out = []
+    for p in map(Path, paths):
+        out += sorted(p.glob("replicate-*/best.h5")) if p.is_dir() else [p]
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("paths", nargs="+")
+    ap.add_argument("--steps", type=int, default=5000)
+    ap.add_argument("--csv")
+    args = ap.parse_args()
+    rows = []
+    for path in champions(args.paths):
+        champ = read_champion(path, with_trajectory=False)
+        spec = spec_from_text(champ.spec_text, source=str(path))
+        r = episode.evaluate(spec, champ.genome, record=True, steps=args.steps)
+        ok, facts = check(r.trajectory, r.stop_name, args.steps)
+        rows.append({"champion": str(path), "fitness": champ.fitness, "walker": ok, **facts})
+        print(f"{path}: fitness {champ.fitness:.2f}  {'WALKER' if ok else 'no'}  {facts}", flush=True)
+    if args.csv:
+        with open(args.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    print(f"{sum(r['walker'] for r in rows)} of {len(rows)} walkers", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
