@@ -134,6 +134,9 @@ class LocalExecutor:
         self.recycled = 0  # pools replaced for having run recycle_tasks per worker
         self._pool: ProcessPoolExecutor | None = None
         self._pool_tasks = 0
+        # Several threads may share one executor (a sweep runs a few replicates at once): the
+        # pool is replaced, discarded and counted under this lock; waiting for results is not.
+        self._lock = threading.RLock()
 
     @property
     def description(self) -> str:
@@ -178,13 +181,14 @@ class LocalExecutor:
         return _PoolBatch(self, fn, tasks)
 
     def _queue(self, batch: _PoolBatch) -> None:
-        batch.pool = self._ensure_pool()
-        try:
-            batch.futures = [batch.pool.submit(batch.fn, *t) for t in batch.tasks]
-        except (BrokenProcessPool, RuntimeError):
-            # Found broken while queueing (a pool that breaks also refuses new work as "shut down"):
-            # result() rebuilds the pool and queues the batch again.
-            batch.futures = []
+        with self._lock:
+            batch.pool = self._ensure_pool()
+            try:
+                batch.futures = [batch.pool.submit(batch.fn, *t) for t in batch.tasks]
+            except (BrokenProcessPool, RuntimeError):
+                # Found broken while queueing (a pool that breaks also refuses new work as "shut down"):
+                # result() rebuilds the pool and queues the batch again.
+                batch.futures = []
 
     @staticmethod
     def _wait(batch: _PoolBatch) -> list[Any]:
@@ -214,29 +218,33 @@ class LocalExecutor:
                 if len(batch.futures) != len(batch.tasks):
                     raise BrokenProcessPool("the pool broke while the batch was queued")
                 results = self._wait(batch)
-                self._pool_tasks += len(batch.tasks)
+                with self._lock:
+                    self._pool_tasks += len(batch.tasks)
                 return results
             except (BrokenProcessPool, CancelledError) as exc:
                 # A batch queued on a pool that another batch's failure has since replaced was
                 # cancelled or broken with it: queue it again, without counting a failure of its own.
-                if batch.pool is self._pool:
-                    self._discard_pool()
-                    if isinstance(exc, BrokenProcessPool):
-                        failures += 1
-                        self.restarts += 1
+                with self._lock:
+                    if batch.pool is self._pool:
+                        self._discard_pool()
+                        if isinstance(exc, BrokenProcessPool):
+                            failures += 1
+                            self.restarts += 1
                 if failures > self.max_restarts:
                     raise BipedgaError(f"worker processes died {failures} times in a row on the same evaluations; giving up "
                                        "(finished generations are saved; resume the run when the cause is fixed)") from None
                 self._queue(batch)
             except BaseException:
                 # Ctrl-C, or an error raised inside a task: the batch is abandoned, so stop its workers now.
-                self._discard_pool()
+                with self._lock:
+                    self._discard_pool()
                 raise
 
     def close(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._pool = None
+        with self._lock:
+            if self._pool is not None:
+                self._pool.shutdown(wait=True, cancel_futures=True)
+                self._pool = None
 
 
 class _PoolBatch:
