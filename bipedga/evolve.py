@@ -346,14 +346,25 @@ def evolve(spec: Spec, run_dir: Path, executor: Executor,
     run_dir = Path(run_dir)
     summaries = []
     for r in range(spec.run.replicates):
-        rep = replicate_dir(run_dir, r)
-        if resume and (rep / "evolution.h5").exists():
-            done = store.read_evolution(rep / "evolution.h5")
-            if done.attrs.get("status") == "complete" and done.generations >= spec.ga.generations:
-                _check_stored_spec(done.path, done.attrs, spec)
-                summaries.append(_summary(rep, r, done.generations, float(done.champion_fitness[-1])))
-                continue
-        summaries.append(run_replicate(spec, r, rep, executor, progress, resume=resume))
-    best = max(summaries, key=lambda s: s.best_fitness)
-    store.copy_champion(replicate_dir(run_dir, best.replicate) / "best.h5", run_dir / "best.h5")
+        done = completed_replicate(spec, run_dir, r) if resume else None
+        summaries.append(done or run_replicate(spec, r, replicate_dir(run_dir, r), executor, progress, resume=resume))
+    write_run_best(run_dir, summaries)
     return summaries
+
+
+def completed_replicate(spec: Spec, run_dir: Path, replicate: int) -> ReplicateSummary | None:
+    """The summary of a replicate already evolved to spec.ga.generations under this spec, else None."""
+    rep = replicate_dir(run_dir, replicate)
+    if not (rep / "evolution.h5").exists():
+        return None
+    done = store.read_evolution(rep / "evolution.h5")
+    if done.attrs.get("status") != "complete" or done.generations < spec.ga.generations:
+        return None
+    _check_stored_spec(done.path, done.attrs, spec)
+    return _summary(rep, replicate, done.generations, float(done.champion_fitness[-1]))
+
+
+def write_run_best(run_dir: Path, summaries: list[ReplicateSummary]) -> None:
+    """RUN_DIR/best.h5: the champion of the replicate with the highest best fitness (the first on ties)."""
+    best = max(summaries, key=lambda s: s.best_fitness)
+    store.copy_champion(replicate_dir(run_dir, best.replicate) / "best.h5", Path(run_dir) / "best.h5")
