@@ -258,3 +258,36 @@ def reference_table() -> str:
         else:
             rows.append(f"| `{section}` | {show(value)} | {info.description} |")
     return "\n".join(rows)
+
+
+# -- YAML documents other than specs (sweep files); kept here, the one module that imports YAML --
+def read_yaml_file(path: str | Path, what: str) -> Any:
+    """The data of a YAML file (`what` names it in errors: 'sweep file'); a one-line BipedgaError naming the
+    file when it is missing, unreadable, empty or not YAML."""
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise BipedgaError(f"{path}: {what} not found") from None
+    except IsADirectoryError:
+        raise BipedgaError(f"{path}: is a directory, not a {what}") from None
+    except UnicodeDecodeError:
+        raise BipedgaError(f"{path}: not a text file ({what}s are UTF-8 YAML)") from None
+    except OSError as exc:
+        raise BipedgaError(f"{path}: cannot read the {what}: {exc.strerror}") from None
+    if not text.strip():
+        raise BipedgaError(f"{path}: {what} is empty")
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        raise BipedgaError(f"{path}: not valid YAML{f' at line {mark.line + 1}' if mark is not None else ''}") from None
+
+
+def yaml_values(text: str, source: str) -> list[Any]:
+    """Comma-separated YAML values ('30,45,60', '[-0.2,0.2],[-0.6,0.6]') as a list, read as one flow sequence."""
+    try:
+        values = yaml.safe_load(f"[{text}]")
+    except yaml.YAMLError:
+        raise BipedgaError(f"{source}: values {text!r} are not comma-separated YAML values") from None
+    return values
