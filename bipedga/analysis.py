@@ -336,3 +336,43 @@ def analyse(traj: dict[str, np.ndarray], stop_reason: str = "completed") -> Gait
         phase_difference=dphi, frequency=freq, limit_cycles=cycles,
         final_alternations=len(final_pairs), final_speed=final_speed, unstable_because=why,
     )
+
+
+# -- outcome classes of a re-run champion (what `bipedga sweep` counts) ---------------------
+#: The classes, in the order the rules of `outcome` try them and the sweep tables list them.
+OUTCOMES: tuple[str, ...] = ("walker", "stepper", "faller", "stander", "twister", "airborne", "unstable")
+#: A stepper makes at least this many touch-down pairs by opposite feet over the whole re-run:
+#: as many as a stable walker must still make in its last quarter, so one footfall while
+#: tipping over (1 pair) or a stumble (2-3) is not counted as stepping, and a stepper is the
+#: gait that a walker's own test would accept if only it lasted.
+MIN_STEPPER_ALTERNATIONS = MIN_FINAL_ALTERNATIONS
+
+
+def alternations(steps: list[Footstep]) -> int:
+    """Consecutive touch-downs by opposite feet over a whole trajectory (standing contacts not counted)."""
+    return len(_alternating_pairs(steps))
+
+
+def outcome(gait: GaitAnalysis) -> str:
+    """The outcome class of an analysed re-run, the first of these rules that holds:
+
+    1. `unstable`: the simulation blew up (stop reason 'unstable'); nothing else it did means anything.
+    2. `walker`: the stable-walker test of this module's docstring.
+    3. `stepper`: at least MIN_STEPPER_ALTERNATIONS alternating touch-down pairs, but not a walker
+       (it fell, twisted or hopped later, stopped stepping, or stepped without going forward):
+       stepping is what a screen looks for, so it counts before how the re-run ended.
+    4. `faller`, `twister`, `airborne`: stopped early by a fall, a twist, or both feet off the ground.
+    5. `stander`: completed the re-run without stepping.
+    """
+    if gait.stop_reason == "unstable":
+        return "unstable"
+    if gait.stable:
+        return "walker"
+    if alternations(gait.footsteps) >= MIN_STEPPER_ALTERNATIONS:
+        return "stepper"
+    early = {"fall": "faller", "twist": "twister", "airborne": "airborne"}
+    if gait.stop_reason in early:
+        return early[gait.stop_reason]
+    if gait.stop_reason != "completed":
+        raise ValueError(f"unknown stop reason {gait.stop_reason!r}")
+    return "stander"
