@@ -162,6 +162,66 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
 
 
 @app.command()
+def sweep(
+    sweep_path: Path = typer.Argument(..., metavar="SWEEP.yaml", help="Sweep file: base spec, grid, overrides, rerun_steps."),
+    out: Path = typer.Option(..., "--out", "-o", help="Sweep directory: one run directory per grid point, and the tables."),
+    sets: list[str] = typer.Option([], "--set", help="Add or replace a grid axis: FIELD=V1,V2,... (repeatable)."),
+    workers: Optional[int] = typer.Option(None, "--workers", "-w", help="Worker processes (overrides run.workers)."),
+    executor: Optional[str] = typer.Option(None, "--executor", help="'local' or 'dask' (overrides run.executor)."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT."),
+    resume: bool = typer.Option(False, "--resume", help="Finish the missing work of the sweep in --out."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing sweep directory."),
+) -> None:
+    """Evolve the spec at every point of a grid (same seeds everywhere), class each replicate's re-run champion,
+    and write DIR/sweep.csv, sweep.md, sweep-replicates.csv and sweep.png."""
+    from bipedga import sweep as sw
+    from bipedga.executor import make_executor
+
+    plan = sw.load_sweep(sweep_path, sets, dict(workers=workers, executor=executor or ("dask" if scheduler else None),
+                                                scheduler=scheduler))
+    sw.check_out_dir(plan, out, overwrite=overwrite, resume=resume)
+    run = plan.points[0].spec.run
+    pool = make_executor(run)  # before the directory: a Dask scheduler that cannot be reached leaves none behind
+    total = sum(p.spec.run.replicates for p in plan.points)
+    console.print(f"[bold]bipedga {__version__}[/] sweeping {', '.join(plan.fields)} over {len(plan.points)} points "
+                  f"({total} replicates) into {out} on a {pool.description}", highlight=False)
+    progress = Progress(TextColumn("points {task.fields[points]}  replicates {task.fields[reps]}"), BarColumn(),
+                        TextColumn("generations {task.completed:.0f}/{task.total:.0f}"), TimeElapsedColumn(),
+                        TextColumn("ETA"), TimeRemainingColumn(), console=console, disable=not console.is_terminal)
+    task = progress.add_task("sweep", total=1, points="-", reps="-")
+
+    def report(s: sw.SweepStatus) -> None:
+        progress.update(task, total=s.generations, completed=s.generations_done, points=f"{s.points_done}/{s.points}",
+                        reps=f"{s.replicates_done}/{s.replicates}")
+        if s.last and not console.is_terminal:
+            console.print(f"[{s.replicates_done}/{s.replicates} replicates, {s.points_done}/{s.points} points] {s.last}",
+                          highlight=False)
+
+    try:
+        sw.prepare_out_dir(plan, out, overwrite=overwrite, resume=resume)
+        with progress:
+            sw.run_sweep(plan, out, pool, report, resume=resume, threads=sw.concurrency(pool, run.workers))
+    except KeyboardInterrupt:
+        _fail(f"interrupted; finished generations are saved. Continue with: bipedga sweep {sweep_path} --out {out} --resume", 130)
+    finally:
+        pool.close()
+    _sweep_outputs(out, write=True)
+
+
+def _sweep_outputs(out: Path, write: bool) -> None:
+    from bipedga import sweep as sw
+
+    manifest, outcomes, missing = sw.load_outcomes(out)
+    console.print(sw.rich_table(manifest, outcomes, f"{out}: champions re-run for {manifest['rerun_steps']} steps"))
+    if missing:
+        console.print(f"[yellow]{missing} replicates not finished yet[/] (bipedga sweep SWEEP.yaml --out {out} --resume)",
+                      highlight=False)
+    if write:
+        for path in sw.write_tables(out, manifest, outcomes) + [sw.write_figure(out, manifest, outcomes)]:
+            console.print(f"wrote {path}", highlight=False)
+
+
+@app.command()
 def replay(
     champion: Path = typer.Argument(..., metavar="CHAMPION.h5", help="A champion file (best.h5, or a replay's --out file)."),
     steps: Optional[int] = typer.Option(None, "--steps", "-n", help="Steps to re-run (default: as evaluated; the paper used 5000)."),
@@ -219,7 +279,11 @@ def report(
 ) -> None:
     """The paper's results table: stable walkers, fitness, 5000-step re-runs, heading and phase, per run directory."""
     from bipedga import report as rp
+    from bipedga.sweep import is_sweep_dir
 
+    if len(run_dirs) == 1 and is_sweep_dir(run_dirs[0]):  # a sweep's table, from its stored re-runs
+        _sweep_outputs(run_dirs[0], write=False)
+        return
     reports = rp.build_report(run_dirs, steps=steps, progress=_loading)
     console.print(rp.rich_table(reports, paper=paper))
     for path in rp.write_report(reports, out if out is not None else rp.default_out(run_dirs), paper=paper):

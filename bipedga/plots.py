@@ -348,3 +348,53 @@ def robustness_figure(rows, title: str, units: dict[str, str]) -> Figure:
     axes[0].set_ylabel("fraction surviving the whole re-run")
     fig.suptitle(title)
     return fig
+
+
+#: One colour per outcome class (analysis.OUTCOMES), the walkers green and the failures warm.
+OUTCOME_COLOURS = {"walker": "tab:green", "stepper": "yellowgreen", "faller": "tab:red", "stander": "tab:gray",
+                   "twister": "tab:purple", "airborne": "tab:orange", "unstable": "black"}
+
+
+def sweep_figure(fields: list[str], labels: list[list[str]], counts: list[dict[str, int]], title: str) -> Figure:
+    """The outcome classes per sweep point: a heat map of the walker fraction for a 2-D grid (each cell
+    also listing its classes), else stacked bars of the classes per point.
+
+    `labels[i]` are point i's values as text, in the order of `fields`; `counts[i]` its replicates per class.
+    """
+    if len(fields) == 2 and len({lab[0] for lab in labels}) > 1 and len({lab[1] for lab in labels}) > 1:
+        rows = list(dict.fromkeys(lab[0] for lab in labels))
+        cols = list(dict.fromkeys(lab[1] for lab in labels))
+        frac = np.full((len(rows), len(cols)), np.nan)
+        fig = _figure(1.6 * len(cols) + 3.0, 1.0 * len(rows) + 2.0)
+        ax = fig.subplots()
+        for lab, c in zip(labels, counts):
+            i, j = rows.index(lab[0]), cols.index(lab[1])
+            n = sum(c.values())
+            frac[i, j] = c.get("walker", 0) / n if n else np.nan
+            text = "\n".join(f"{v} {k}" for k, v in c.items() if v)
+            ax.text(j, i, text, ha="center", va="center", fontsize=7,
+                    color="black" if np.isfinite(frac[i, j]) and frac[i, j] > 0.5 else "white")
+        image = ax.imshow(frac, vmin=0, vmax=1, cmap="viridis", aspect="auto")
+        ax.set_xticks(range(len(cols)), cols)
+        ax.set_yticks(range(len(rows)), rows)
+        ax.set_xlabel(fields[1])
+        ax.set_ylabel(fields[0])
+        fig.colorbar(image, ax=ax, label="walker fraction")
+    else:
+        fig = _figure(max(4.0, 0.9 * len(labels) + 2.5), 4.0)
+        ax = fig.subplots()
+        x = np.arange(len(labels))
+        bottom = np.zeros(len(labels))
+        for name, colour in OUTCOME_COLOURS.items():
+            heights = np.array([c.get(name, 0) for c in counts], dtype=float)
+            ax.bar(x, heights, bottom=bottom, color=colour, label=name, edgecolor="white", linewidth=0.5)
+            bottom += heights
+        ax.set_xticks(x, ["\n".join(lab) for lab in labels], rotation=0 if len(labels) <= 6 else 45,
+                      ha="center" if len(labels) <= 6 else "right", fontsize=8)
+        ax.set_xlabel(", ".join(fields))
+        ax.set_ylabel("replicates")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_ylim(0, max(1.0, float(bottom.max())) * 1.05)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=8, title="re-run outcome")
+    ax.set_title(title, fontsize=10)
+    return fig

@@ -1,0 +1,639 @@
+"""Parameter sweeps: one experiment over a grid of spec settings, each point an ordinary run directory,
+every replicate's champion re-run and classed (analysis.outcome), one table per sweep.
+
+A sweep directory holds `sweep.json` (the resolved grid: what a resume must match), one run
+directory per point, named from its values (`actuator.max_torque=30__run.replicates=2`), and in
+each replicate directory a `rerun.json` with the champion's re-run outcome. `sweep.csv`,
+`sweep.md`, `sweep-replicates.csv` and `sweep.png` are made from those files alone, so a resumed
+sweep writes them exactly as an uninterrupted one.
+
+`run_sweep` never prints: it reports progress to a callback.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import hashlib
+import itertools
+import json
+import math
+import os
+import re
+import shutil
+import statistics
+import threading
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from bipedga import analysis, episode, ga, store
+from bipedga.errors import BipedgaError
+from bipedga.evolve import (
+    EXECUTION_FIELDS,
+    ReplicateSummary,
+    completed_replicate,
+    prepare_run_dir,
+    replicate_dir,
+    run_replicate,
+    spec_difference,
+    write_run_best,
+)
+from bipedga.executor import Executor, InlineExecutor
+from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, yaml_values
+
+MAX_POINTS = 10_000  # a bigger grid is almost surely a typo (a list where a range was meant), not a screen
+MANIFEST = "sweep.json"
+RERUN_FILE = "rerun.json"
+FORMAT = "bipedga-sweep"
+#: Not sweepable: the seed (every point uses the same seeds, common random numbers, so that
+#: differences between points come from their settings), the name (set per point here), and
+#: the settings of where evaluations run, which never change results.
+UNSWEEPABLE = frozenset({"run.seed", "name"}) | EXECUTION_FIELDS
+#: Replicates evolved at once per worker: while one waits for its champion's recording or its
+#: re-run, or writes a generation, another keeps the worker busy.
+REPLICATES_PER_WORKER = 2
+MAX_NAME = 150  # characters of a point's directory name before it is shortened with a hash
+
+
+class SweepFile(BaseModel):
+    """A sweep file (YAML): the experiment, the grid of settings to try, and what is shared by every point."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    base: str | None = Field(None, description="A spec file the points start from, relative to the sweep file.")
+    spec: dict[str, Any] | None = Field(None, description="Inline spec fields the points start from (instead of base).")
+    grid: dict[str, list[Any]] = Field(..., min_length=1, description="Dotted spec field -> values to try; the points are the product of the lists.")
+    overrides: dict[str, Any] = Field(default_factory=dict, description="Nested spec fields set for every point (e.g. a screening budget).")
+    rerun_steps: int = Field(5000, ge=1, description="Steps each replicate's champion is re-run before it is classed (the paper re-ran for 5000).")
+
+    @model_validator(mode="after")
+    def _one_start(self) -> SweepFile:
+        if (self.base is None) == (self.spec is None):
+            raise ValueError("give either base: (a spec file) or spec: (inline spec fields), not both or neither")
+        return self
+
+
+@dataclass(frozen=True)
+class Point:
+    """One grid point: its values by dotted field, its directory name and its validated spec."""
+
+    values: dict[str, Any]
+    name: str
+    spec: Spec
+
+
+@dataclass(frozen=True)
+class Sweep:
+    source: Path
+    fields: list[str]
+    points: list[Point]
+    rerun_steps: int
+
+    def manifest(self) -> dict[str, Any]:
+        """What a resumed sweep must match: every point's values, name and science hash, and the re-run length."""
+        return {"format": FORMAT, "format_version": 1, "fields": self.fields, "rerun_steps": self.rerun_steps,
+                "points": [{"name": p.name, "values": p.values, "spec_name": p.spec.name,
+                            "spec_hash": p.spec.science_hash(), "replicates": p.spec.run.replicates}
+                           for p in self.points]}
+
+
+# -- the sweep file ---------------------------------------------------------------------------------
+def _deep_update(base: dict, extra: dict) -> dict:
+    for k, v in extra.items():
+        if isinstance(v, dict) and isinstance(base.get(k), dict):
+            _deep_update(base[k], v)
+        else:
+            base[k] = v
+    return base
+
+
+def _check_field(name: str, source: str) -> None:
+    """Refuse a grid field that is not a leaf spec field, or one a sweep must not vary."""
+    parts = name.split(".")
+    known = False
+    if len(parts) == 1 and parts[0] in Spec.model_fields:
+        annotation = Spec.model_fields[parts[0]].annotation
+        known = not (isinstance(annotation, type) and issubclass(annotation, BaseModel))
+    elif len(parts) == 2 and parts[0] in Spec.model_fields:
+        section = Spec.model_fields[parts[0]].annotation
+        known = isinstance(section, type) and issubclass(section, BaseModel) and parts[1] in section.model_fields
+    if not known:
+        raise BipedgaError(f"{source}: grid field {name!r} is not a spec field (dotted, e.g. actuator.max_torque)")
+    if name in UNSWEEPABLE:
+        why = ("every point uses the same seeds" if name == "run.seed" else
+               "each point is named from its values" if name == "name" else "it says where evaluations run, never what results are")
+        raise BipedgaError(f"{source}: grid field {name!r} cannot be swept ({why})")
+
+
+def _set_field(data: dict, name: str, value: Any) -> None:
+    *section, key = name.split(".")
+    (data.setdefault(section[0], {}) if section else data)[key] = copy.deepcopy(value)
+
+
+def _resolved(spec: Spec, name: str) -> Any:
+    """A field's value as the spec holds it, in JSON form (tuples as lists)."""
+    data: Any = spec.model_dump(mode="json")
+    for part in name.split("."):
+        data = data[part]
+    return data
+
+
+def value_text(value: Any) -> str:
+    """A value as a point's name shows it: 30, 0.5, -0.2618,0.2618, true, decoupled."""
+    if isinstance(value, (list, tuple)):
+        return ",".join(value_text(v) for v in value)
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if value is None:
+        return "null"
+    if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
+        return str(int(value))  # 30, not 30.0: the resolved spec holds every number of a float field as a float
+    return str(value)
+
+
+def show_value(value: Any) -> str:
+    """A swept value in a table or figure: 30, [-0.2618, 0.2618], decoupled."""
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(show_value(v) for v in value) + "]"
+    return value_text(value)
+
+
+def point_name(values: dict[str, Any]) -> str:
+    """The directory name of a point: FIELD=VALUE__FIELD=VALUE, safe as a file name on any system."""
+    name = "__".join(f"{k}={value_text(v)}" for k, v in values.items())
+    name = re.sub(r"[^A-Za-z0-9._,=+-]", "_", name)
+    if len(name) > MAX_NAME:
+        name = name[: MAX_NAME - 9] + "-" + hashlib.sha256(name.encode()).hexdigest()[:8]
+    return name
+
+
+def _parse_set(option: str) -> tuple[str, list[Any]]:
+    name, sep, text = option.partition("=")
+    if not sep or not name.strip():
+        raise BipedgaError(f"--set {option!r}: expected FIELD=V1,V2,... (e.g. actuator.max_torque=30,45,60)")
+    return name.strip(), yaml_values(text, f"--set {name.strip()}")
+
+
+def _validation_message(exc: ValidationError) -> str:
+    err = exc.errors()[0]
+    where = ".".join(str(p) for p in err["loc"]) or "(top level)"
+    msg = "unknown field" if err["type"] == "extra_forbidden" else err["msg"].removeprefix("Value error, ")
+    got = err.get("input")
+    shown = "" if isinstance(got, dict) or err["type"] in ("missing", "value_error") else f", got {got!r}"
+    return f"{where}: {msg}{shown}"
+
+
+def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, Any] | None = None) -> Sweep:
+    """Read a sweep file, add or replace grid axes from `--set FIELD=V1,V2` options, apply `execution`
+    (run settings of where evaluations run) to every point, and validate every point's spec."""
+    path = Path(path)
+    data = read_yaml_file(path, "sweep file")
+    if not isinstance(data, dict):
+        raise BipedgaError(f"{path}: a sweep file must be a YAML mapping (base/spec, grid, overrides, rerun_steps)")
+    data = dict(data)
+    if sets:
+        grid = dict(data.get("grid") or {}) if isinstance(data.get("grid") or {}, dict) else {}
+        for option in sets:
+            name, values = _parse_set(option)
+            grid[name] = values
+        data["grid"] = grid
+    try:
+        sweep = SweepFile.model_validate(data)
+    except ValidationError as exc:
+        raise BipedgaError(f"{path}: {_validation_message(exc)}") from None
+
+    if sweep.base is not None:
+        base_path = path.parent / sweep.base
+        if not base_path.is_file():
+            raise BipedgaError(f"{base_path}: base spec file not found (base: in {path})")
+        base = load_spec(base_path).model_dump(mode="json")
+    else:
+        base = parse_spec(copy.deepcopy(sweep.spec), source=f"{path}: spec").model_dump(mode="json")
+    if not isinstance(sweep.overrides, dict):
+        raise BipedgaError(f"{path}: overrides must be a mapping of spec sections")
+    base = _deep_update(base, copy.deepcopy(sweep.overrides))
+    if execution:
+        base["run"].update({k: v for k, v in execution.items() if v is not None})
+    base_spec = parse_spec(base, source=f"{path}: overrides")
+
+    fields = list(sweep.grid)
+    for name in fields:
+        _check_field(name, str(path))
+        if not sweep.grid[name]:
+            raise BipedgaError(f"{path}: grid field {name!r} has an empty list of values")
+    n = math.prod(len(v) for v in sweep.grid.values())
+    if n > MAX_POINTS:
+        raise BipedgaError(f"{path}: the grid has {n} points, more than {MAX_POINTS} "
+                           f"({' x '.join(f'{len(sweep.grid[k])} {k}' for k in fields)})")
+
+    points: list[Point] = []
+    seen: dict[str, dict[str, int]] = {k: {} for k in fields}  # field -> resolved value (JSON) -> its index in the list
+    names: dict[str, str] = {}
+    for index in itertools.product(*(range(len(sweep.grid[k])) for k in fields)):
+        written = {k: sweep.grid[k][i] for k, i in zip(fields, index)}
+        label = ", ".join(f"{k}={value_text(v)}" for k, v in written.items())
+        spec_data = copy.deepcopy(base)
+        for k, v in written.items():
+            _set_field(spec_data, k, v)
+        spec_data["name"] = f"{base_spec.name} [{label}]"
+        spec = parse_spec(spec_data, source=f"{path}: point {label}")
+        values = {k: _resolved(spec, k) for k in fields}
+        for k, i in zip(fields, index):
+            j = seen[k].setdefault(json.dumps(values[k]), i)
+            if j != i:  # two entries that validate to one value (30 and 30.0, or written twice)
+                raise BipedgaError(f"{path}: grid field {k!r} lists the same value twice "
+                                   f"({value_text(sweep.grid[k][j])} and {value_text(sweep.grid[k][i])})")
+        name = point_name(values)
+        if name in names:
+            raise BipedgaError(f"{path}: points {names[name]} and {label} would share the directory {name!r}")
+        names[name] = label
+        points.append(Point(values, name, spec))
+    return Sweep(path, fields, points, sweep.rerun_steps)
+
+
+# -- the sweep directory ------------------------------------------------------------------------------
+def _write_json(path: Path, data: Any) -> None:
+    """Written whole or not at all: a kill mid-write leaves the previous file (or none)."""
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        tmp.write_text(json.dumps(data, indent=1) + "\n")
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise BipedgaError(f"{path}: cannot write: {exc.strerror or exc}") from None
+
+
+def _read_json(path: Path, what: str) -> Any:
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise BipedgaError(f"{path}: missing ({what})") from None
+    except (OSError, ValueError) as exc:
+        raise BipedgaError(f"{path}: unreadable {what} ({exc})") from None
+
+
+def is_sweep_dir(path: Path) -> bool:
+    return (Path(path) / MANIFEST).is_file()
+
+
+def check_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> None:
+    """Refuse an existing directory without --resume/--overwrite, a changed sweep on --resume, and
+    --overwrite of anything but a sweep; writes nothing."""
+    out = Path(out)
+    if resume and overwrite:
+        raise BipedgaError("--resume continues a sweep and --overwrite replaces it: choose one")
+    if out.exists() and not out.is_dir():
+        raise BipedgaError(f"{out}: exists and is not a directory")
+    occupied = out.is_dir() and any(out.iterdir())
+    if resume:
+        if not is_sweep_dir(out):
+            raise BipedgaError(f"{out}: no sweep to resume ({MANIFEST} missing)")
+        _check_same_sweep(sweep, out, _read_json(out / MANIFEST, "sweep manifest"))
+    elif occupied:
+        if not overwrite:
+            raise BipedgaError(f"{out}: sweep directory exists; pass --overwrite to replace it or --resume to continue it")
+        if not is_sweep_dir(out):
+            raise BipedgaError(f"{out}: not a bipedga sweep directory (no {MANIFEST}); --overwrite deletes only sweeps")
+        for path in sorted(out.glob("*/replicate-*/evolution.h5")):
+            if store.in_use(path):
+                raise BipedgaError(f"{path}: in use by another process (is a bipedga sweep still running on it?); not overwriting")
+
+
+def _check_same_sweep(sweep: Sweep, out: Path, stored: dict) -> None:
+    new = sweep.manifest()
+    if stored.get("format") != FORMAT:
+        raise BipedgaError(f"{out / MANIFEST}: not a bipedga sweep manifest")
+    if stored.get("fields") != new["fields"] or [p["name"] for p in stored.get("points", [])] != [p["name"] for p in new["points"]]:
+        raise BipedgaError(f"{out}: cannot resume with a changed grid (it was {', '.join(stored.get('fields', []))} over "
+                           f"{len(stored.get('points', []))} points, now {', '.join(new['fields'])} over {len(new['points'])})")
+    if stored.get("rerun_steps") != new["rerun_steps"]:
+        raise BipedgaError(f"{out}: cannot resume with a changed sweep (rerun_steps was {stored.get('rerun_steps')}, now {new['rerun_steps']})")
+    for old, p, point in zip(stored["points"], new["points"], sweep.points):
+        if old != p:
+            diff = None
+            if (out / p["name"] / "spec.yaml").is_file():
+                diff = spec_difference(load_spec(out / p["name"] / "spec.yaml"), point.spec)
+            raise BipedgaError(f"{out}: cannot resume with a changed spec at point {p['name']} ({diff or 'its settings changed'}); "
+                               "resume with the sweep file it was started with")
+
+
+def prepare_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> None:
+    """Create (or reopen) the sweep directory, its manifest and every point's run directory."""
+    out = Path(out)
+    check_out_dir(sweep, out, overwrite, resume)
+    try:
+        if overwrite and out.is_dir() and any(out.iterdir()):
+            shutil.rmtree(out)
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise BipedgaError(f"{out}: cannot write the sweep directory: {exc.strerror or exc}") from None
+    if not resume:
+        _write_json(out / MANIFEST, sweep.manifest())
+    for p in sweep.points:
+        # A sweep killed while creating the point directories has some without spec.yaml yet.
+        prepare_run_dir(out / p.name, p.spec, resume=resume and (out / p.name / "spec.yaml").is_file())
+
+
+# -- running it -------------------------------------------------------------------------------------
+@dataclass
+class ReplicateOutcome:
+    """One replicate of one point: how its evolution ended and its champion's re-run, classed."""
+
+    point: str
+    replicate: int
+    outcome: str
+    best_fitness: float
+    rerun_distance: float
+    rerun_steps: int  # steps the re-run lasted (fewer than asked when it stopped early)
+    stop_reason: str
+    touchdowns_left: int
+    touchdowns_right: int
+    alternations: int
+    first_walker_generation: int | None
+
+
+def rerun_outcome(spec: Spec, genome: np.ndarray, steps: int) -> dict[str, Any]:
+    """Re-run a champion for `steps` steps, recorded, and class it (a picklable task for the workers)."""
+    result = episode.evaluate(spec, genome, record=True, steps=steps)
+    gait = analysis.analyse(result.trajectory, result.stop_name)
+    return {"outcome": analysis.outcome(gait), "rerun_distance": float(result.fitness), "rerun_steps": int(result.steps),
+            "stop_reason": result.stop_name, "touchdowns_left": int(gait.touchdowns[0]),
+            "touchdowns_right": int(gait.touchdowns[1]), "alternations": analysis.alternations(gait.footsteps)}
+
+
+def first_walker_generation(evolution_path: Path) -> int | None:
+    """The first generation whose stored champion trajectory passes the stable-walker test (None if none does).
+
+    Only generations whose champion changed store a trajectory (record.champion_trajectories:
+    changed), and an unchanged champion passes or fails as it did, so those are all there is to test.
+    """
+    ev = store.read_evolution(evolution_path)
+    for g in ev.trajectory_generations:
+        champ = int(ga.rank(ev.fitness[g])[0])
+        traj = store.read_trajectory(evolution_path, g)
+        if analysis.analyse(traj, episode.STOP_REASONS[int(ev.stop_reason[g, champ])]).stable:
+            return g
+    return None
+
+
+@dataclass
+class SweepStatus:
+    """What `progress` receives: after every generation, replicate and point of the sweep."""
+
+    points: int
+    points_done: int
+    replicates: int
+    replicates_done: int
+    generations: int  # over every replicate of every point
+    generations_done: int
+    last: str = ""  # what just finished, for a log line
+
+
+class _Stoppable:
+    """The shared executor as the replicate threads see it: once the sweep stops (Ctrl-C, or an error in
+    another replicate) each thread's next hand-off raises KeyboardInterrupt, so its replicate is closed
+    as interrupted, with every complete generation kept."""
+
+    def __init__(self, inner: Executor, stop: threading.Event) -> None:
+        self.inner, self.stop = inner, stop
+
+    @property
+    def description(self) -> str:
+        return self.inner.description
+
+    def submit(self, fn: Callable[..., Any], tasks: Sequence[tuple]):
+        if self.stop.is_set():
+            raise KeyboardInterrupt("sweep stopping")
+        return self.inner.submit(fn, tasks)
+
+    def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
+        return self.submit(fn, tasks).result()
+
+    def close(self) -> None:  # the sweep's owner closes the real executor
+        pass
+
+
+@dataclass
+class _Tally:
+    status: SweepStatus
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    generations: dict[tuple[str, int], int] = field(default_factory=dict)
+    left: dict[str, int] = field(default_factory=dict)  # replicates of a point still to finish
+    summaries: dict[str, list[ReplicateSummary]] = field(default_factory=dict)
+
+
+def concurrency(executor: Executor, workers: int) -> int:
+    """Replicates to evolve at once on this executor: one for the main process's own physics client."""
+    return 1 if isinstance(executor, InlineExecutor) else max(2, REPLICATES_PER_WORKER * workers)
+
+
+def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[SweepStatus], None] | None = None,
+              resume: bool = False, threads: int = 2) -> list[ReplicateOutcome]:
+    """Evolve every replicate of every point into `out` (prepared by `prepare_out_dir`) on one shared executor,
+    `threads` replicates at a time, re-run and class each champion on a worker, and write each point's best.h5.
+
+    Each replicate is evolved by evolve.run_replicate, so it is bit for bit what `bipedga evolve` would
+    give, whatever ran alongside it; a resumed sweep continues unfinished replicates from their last
+    complete generation and reuses finished re-runs (their rerun.json).
+    """
+    out = Path(out)
+    stop = threading.Event()
+    shared = _Stoppable(executor, stop)
+    jobs = [(p, r) for p in sweep.points for r in range(p.spec.run.replicates)]
+    tally = _Tally(SweepStatus(len(sweep.points), 0, len(jobs), 0, sum(p.spec.run.replicates * p.spec.ga.generations
+                                                                      for p in sweep.points), 0))
+    tally.left = {p.name: p.spec.run.replicates for p in sweep.points}
+
+    def report(last: str = "") -> None:
+        if progress is not None:
+            tally.status.last = last
+            progress(tally.status)
+
+    def on_generation(p: Point, r: int, done: int) -> None:
+        with tally.lock:
+            before = tally.generations.get((p.name, r), 0)
+            tally.generations[(p.name, r)] = max(before, done)
+            tally.status.generations_done += max(0, done - before)
+            report()
+
+    def job(p: Point, r: int) -> ReplicateOutcome:
+        point_dir = out / p.name
+        rep_dir = replicate_dir(point_dir, r)
+        summary = completed_replicate(p.spec, point_dir, r) if resume else None
+        if summary is None:
+            summary = run_replicate(p.spec, r, rep_dir, shared, lambda s: on_generation(p, r, s.generation + 1), resume=resume)
+        on_generation(p, r, summary.generations)
+        saved = rep_dir / RERUN_FILE
+        if resume and saved.is_file():
+            data = _read_json(saved, "re-run outcome")
+        else:
+            genome = store.read_champion(rep_dir / "best.h5", with_trajectory=False).genome
+            pending = shared.submit(rerun_outcome, [(p.spec, genome, sweep.rerun_steps)])
+            first = first_walker_generation(rep_dir / "evolution.h5")  # while the worker re-runs
+            data = dict(pending.result()[0], best_fitness=summary.best_fitness, first_walker_generation=first)
+            _write_json(saved, data)
+        with tally.lock:
+            tally.summaries.setdefault(p.name, []).append(summary)
+            tally.left[p.name] -= 1
+            tally.status.replicates_done += 1
+            finished = tally.left[p.name] == 0
+        if finished:
+            write_run_best(point_dir, sorted(tally.summaries[p.name], key=lambda s: s.replicate))
+        with tally.lock:
+            tally.status.points_done += finished
+            report(f"{p.name} replicate {r}: {data['outcome']}")
+        return ReplicateOutcome(p.name, r, data["outcome"], data["best_fitness"], data["rerun_distance"], data["rerun_steps"],
+                                data["stop_reason"], data["touchdowns_left"], data["touchdowns_right"], data["alternations"],
+                                data["first_walker_generation"])
+
+    pool = ThreadPoolExecutor(max(1, min(threads, len(jobs))), thread_name_prefix="sweep-replicate")
+    futures = [pool.submit(job, p, r) for p, r in jobs]
+    try:
+        wait(futures, return_when=FIRST_EXCEPTION)
+        for f in futures:  # the first failure in the sweep's order
+            if f.done() and f.exception() is not None:
+                raise f.exception()
+        results = [f.result() for f in futures]
+    except BaseException:
+        stop.set()
+        for f in futures:
+            f.cancel()
+        wait(futures)  # each running replicate stops at its next hand-off to the executor
+        raise
+    finally:
+        pool.shutdown(wait=True)
+    return results
+
+
+# -- the tables ----------------------------------------------------------------------------------------
+COUNT_COLUMNS = {"walker": "walkers", "stepper": "steppers", "faller": "fallers", "stander": "standers",
+                 "twister": "twisters", "airborne": "airborne", "unstable": "unstable"}
+MEDIAN_COLUMNS = ("median_best_fitness", "median_rerun_distance", "median_first_walker_generation")
+REPLICATE_COLUMNS = ("point", "replicate", "outcome", "best_fitness", "rerun_distance", "rerun_steps", "stop_reason",
+                     "touchdowns_left", "touchdowns_right", "alternations", "first_walker_generation")
+
+
+def _median(values: list[float]) -> float | None:
+    return float(statistics.median(values)) if values else None
+
+
+def point_rows(fields: list[str], points: list[dict], outcomes: list[ReplicateOutcome]) -> tuple[list[str], list[list]]:
+    """The sweep table: one row per point (`points` as in the manifest), the swept fields then the counts and medians."""
+    header = fields + ["replicates"] + list(COUNT_COLUMNS.values()) + list(MEDIAN_COLUMNS)
+    rows = []
+    for p in points:
+        mine = [o for o in outcomes if o.point == p["name"]]
+        counts = [sum(o.outcome == c for o in mine) for c in COUNT_COLUMNS]
+        first = [o.first_walker_generation for o in mine if o.first_walker_generation is not None]
+        rows.append([p["values"][k] for k in fields] + [len(mine)] + counts
+                    + [_median([o.best_fitness for o in mine]), _median([o.rerun_distance for o in mine]), _median(first)])
+    return header, rows
+
+
+def replicate_rows(fields: list[str], points: list[dict], outcomes: list[ReplicateOutcome]) -> tuple[list[str], list[list]]:
+    values = {p["name"]: p["values"] for p in points}
+    header = ["point"] + fields + list(REPLICATE_COLUMNS[1:])
+    rows = [[o.point] + [values[o.point][k] for k in fields] + [getattr(o, c) for c in REPLICATE_COLUMNS[1:]] for o in outcomes]
+    return header, rows
+
+
+def cell(value: Any, spec: str = ".3f") -> str:
+    """A table cell for people: lists as [a, b], floats rounded, None as empty."""
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return f"{value:{spec}}" if math.isfinite(value) else "n/a"
+    if isinstance(value, list):
+        return "[" + ", ".join(cell(v, ".4g") for v in value) + "]"
+    return str(value)
+
+
+def _csv_cell(value: Any) -> Any:
+    if value is None:
+        return ""
+    if isinstance(value, list):
+        return json.dumps(value)
+    return repr(value) if isinstance(value, float) else value
+
+
+def load_outcomes(out: Path) -> tuple[dict, list[ReplicateOutcome], int]:
+    """A sweep directory's manifest, the outcomes of its finished replicates, and how many are not finished."""
+    out = Path(out)
+    manifest = _read_json(out / MANIFEST, "sweep manifest")
+    outcomes, missing = [], 0
+    for p in manifest["points"]:
+        for r in range(p["replicates"]):
+            path = replicate_dir(out / p["name"], r) / RERUN_FILE
+            if not path.is_file():
+                missing += 1
+                continue
+            d = _read_json(path, "re-run outcome")
+            outcomes.append(ReplicateOutcome(p["name"], r, **{k: d[k] for k in REPLICATE_COLUMNS[2:]}))
+    return manifest, outcomes, missing
+
+
+def write_tables(out: Path, manifest: dict, outcomes: list[ReplicateOutcome]) -> list[Path]:
+    """sweep.csv, sweep.md and sweep-replicates.csv in the sweep directory."""
+    out = Path(out)
+    fields, points = manifest["fields"], manifest["points"]
+    header, rows = point_rows(fields, points, outcomes)
+    rheader, rrows = replicate_rows(fields, points, outcomes)
+    paths = [out / "sweep.csv", out / "sweep-replicates.csv", out / "sweep.md"]
+    try:
+        for path, (h, body) in zip(paths, ((header, rows), (rheader, rrows))):
+            with path.open("w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(h)
+                w.writerows([[_csv_cell(v) for v in row] for row in body])
+        md = [f"# Sweep: {', '.join(fields)}", "",
+              f"Each replicate's champion re-run for {manifest['rerun_steps']} steps and classed (bipedga.analysis.outcome). "
+              "Medians over the point's replicates; median_first_walker_generation over those whose stored champion ever "
+              "passed the stable-walker test.", "",
+              "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        k = len(fields)
+        md += ["| " + " | ".join(c.replace("|", "\\|") for c in [show_value(v) for v in row[:k]] + [cell(v) for v in row[k:]]) + " |"
+               for row in rows]
+        paths[2].write_text("\n".join(md) + "\n")
+    except OSError as exc:
+        raise BipedgaError(f"{out}: cannot write the sweep tables: {exc.strerror or exc}") from None
+    return paths
+
+
+RICH_HEADERS = {"median_best_fitness": "median best (ul)", "median_rerun_distance": "median re-run (ul)",
+                "median_first_walker_generation": "median first walker gen."}
+
+
+def rich_table(manifest: dict, outcomes: list[ReplicateOutcome], title: str):
+    from rich.table import Table
+
+    header, rows = point_rows(manifest["fields"], manifest["points"], outcomes)
+    table = Table(title=title)
+    k = len(manifest["fields"])
+    for h in header:
+        table.add_column(RICH_HEADERS.get(h, h), justify="right")
+    for row in rows:
+        table.add_row(*[show_value(v) for v in row[:k]], *(cell(v) for v in row[k:]))
+    return table
+
+
+__all__ = ["SweepFile", "Sweep", "Point", "ReplicateOutcome", "SweepStatus", "load_sweep", "check_out_dir",
+           "prepare_out_dir", "run_sweep", "rerun_outcome", "first_walker_generation", "load_outcomes", "write_tables",
+           "rich_table", "point_rows"]
+
+
+def write_figure(out: Path, manifest: dict, outcomes: list[ReplicateOutcome]) -> Path:
+    """sweep.png: the outcome classes per point (plots.sweep_figure)."""
+    from bipedga.plots import save_figure, sweep_figure
+
+    fields = manifest["fields"]
+    labels = [[show_value(p["values"][k]) for k in fields] for p in manifest["points"]]
+    counts = [{c: sum(o.point == p["name"] and o.outcome == c for o in outcomes) for c in analysis.OUTCOMES}
+              for p in manifest["points"]]
+    n = sum(p["replicates"] for p in manifest["points"])
+    title = f"{len(outcomes)} of {n} replicates, champions re-run for {manifest['rerun_steps']} steps"
+    return save_figure(sweep_figure(fields, labels, counts, title), Path(out) / "sweep.png")

@@ -1,0 +1,10 @@
+# A screening sweep of the torque ceiling (README, "Sweeps"): the paper's decoupled experiment at a
+# screening budget, 3 replicates per point with the same seeds, each champion re-run for 5000 steps.
+#   bipedga sweep experiments/sweeps/example.yaml --out runs/sweeps/torque
+base: ../decoupled.yaml
+grid:
+  actuator.max_torque: [30, 45, 60]
+overrides:
+  ga: {population: 60, generations: 30}
+  run: {seed: 1, replicates: 3}
+rerun_steps: 5000
