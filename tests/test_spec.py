@@ -214,7 +214,8 @@ def test_every_field_has_a_description():
 
 
 def _experiments(repo: Path) -> list[Path]:
-    return sorted((repo / "experiments").rglob("*.yaml"))
+    # experiments/sweeps/ holds sweep files, not specs (tests/test_sweep.py validates them).
+    return sorted(p for p in (repo / "experiments").rglob("*.yaml") if "sweeps" not in p.relative_to(repo).parts)
 
 
 def test_every_shipped_experiment_validates(repo):

@@ -249,6 +249,14 @@ def test_existing_directory_is_refused_and_left_alone(tmp_path, bipedga_exe):
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt"] and (out / "notes.txt").read_text() == "mine"
 
 
+def test_every_shipped_sweep_validates(repo):
+    files = sorted((repo / "experiments/sweeps").glob("*.yaml"))
+    assert {"example.yaml", "tiny.yaml"} <= {f.name for f in files}
+    for f in files:
+        sweep = load_sweep(f)
+        assert len(sweep.points) >= 2 and len({p.spec.run.seed for p in sweep.points}) == 1
+
+
 def test_point_names_are_readable_and_safe():
     assert point_name({"actuator.max_torque": 30.0, "body.hip_roll_range": [-0.2618, 0.2618]}) == \
         "actuator.max_torque=30__body.hip_roll_range=-0.2618,0.2618"
