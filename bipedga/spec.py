@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
+import sys
 from enum import Enum
 from pathlib import Path
 from typing import Any, Literal
@@ -195,39 +197,147 @@ def parse_spec(data: Any, source: str = "spec") -> Spec:
         raise BipedgaError(f"{source}: {_field_path(err['loc'])}: {msg}{got_txt}{more}") from None
 
 
-def load_spec(path: str | Path) -> Spec:
-    """Read and validate a YAML spec file."""
-    path = Path(path)
+#: Largest spec, sweep file or embedded spec text read, in bytes; a real spec is a few KiB.
+MAX_YAML_BYTES = 1024 * 1024
+#: Deepest nesting of mappings and sequences accepted; a spec needs 2, a sweep file a few more.
+MAX_YAML_DEPTH = 32
+_LIMIT_TEXT = f"{MAX_YAML_BYTES / 2**20:g} MiB"
+
+
+def _int_digit_limit() -> int:
+    """Python's int-string conversion limit (sys.get_int_max_str_digits, 4300 by default; Python 3.11+)."""
+    get = getattr(sys, "get_int_max_str_digits", None)
+    limit = get() if get is not None else 0
+    return limit if limit > 0 else 4300
+
+
+def _line(node_or_event: Any) -> int:
+    return node_or_event.start_mark.line + 1
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """PyYAML's SafeLoader, refusing what a hand-written spec never needs and a hostile one abuses.
+
+    Anchors and aliases are refused outright (no expansion, so no alias bomb); nesting is counted
+    while composing (PyYAML's composer recurses, so depth is also a stack bound); integers are
+    checked for length before int() sees them; duplicate keys are found in the composed tree,
+    where both lines are still known.
+    """
+
+    def __init__(self, text: str, source: str) -> None:
+        super().__init__(text)
+        self.source = source
+        self.depth = 0
+
+    def refuse(self, problem: str) -> BipedgaError:
+        return BipedgaError(f"{self.source}: {problem}")
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
+            raise self.refuse(f"YAML anchors and aliases (&, *) are not accepted, line {_line(event)}")
+        if not isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            return super().compose_node(parent, index)
+        self.depth += 1
+        if self.depth > MAX_YAML_DEPTH:
+            raise self.refuse(f"nested more than {MAX_YAML_DEPTH} levels deep, line {_line(event)}")
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        body = node.value.replace("_", "").lstrip("+-")
+        digits = len(body[2:] if body[:2].lower() in ("0x", "0o", "0b") else body)
+        limit = _int_digit_limit()
+        if digits > limit:
+            raise self.refuse(f"integer of {digits} digits at line {_line(node)} (at most {limit})")
+        return super().construct_yaml_int(node)
+
+
+_StrictLoader.add_constructor("tag:yaml.org,2002:int", _StrictLoader.construct_yaml_int)
+
+
+def _check_duplicates(node: yaml.Node, source: str, path: str = "") -> None:
+    """Refuse a mapping that sets a key twice, at any level, naming the key and both lines."""
+    if isinstance(node, yaml.MappingNode):
+        seen: dict[tuple[str, str], int] = {}
+        for key, value in node.value:
+            name = key.value if isinstance(key, yaml.ScalarNode) else None
+            if name is not None:
+                line = seen.setdefault((key.tag, name), _line(key))
+                if line != _line(key):
+                    where = f"{path}.{name}" if path else name
+                    raise BipedgaError(f"{source}: duplicate key '{where}' at lines {line} and {_line(key)}")
+            _check_duplicates(value, source, f"{path}.{name}" if path else str(name))
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _check_duplicates(item, source, f"{path}[{i}]")
+
+
+def safe_yaml(text: str, source: str) -> Any:
+    """Parse untrusted YAML text (a spec, a sweep file, a spec stored in HDF5) into plain data.
+
+    Refused, each with one line naming `source` and the problem: text over MAX_YAML_BYTES,
+    anchors and aliases, nesting deeper than MAX_YAML_DEPTH, integers longer than Python's
+    int-string limit, a key set twice in one mapping, and anything that is not valid YAML.
+    """
+    if len(text) > MAX_YAML_BYTES or len(text.encode("utf-8", "surrogatepass")) > MAX_YAML_BYTES:
+        raise BipedgaError(f"{source}: larger than {_LIMIT_TEXT}, the limit for YAML files and texts")
+    loader = _StrictLoader(text, source)
     try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise BipedgaError(f"{path}: spec file not found") from None
-    except IsADirectoryError:
-        raise BipedgaError(f"{path}: is a directory, not a spec file") from None
-    except OSError as exc:
-        raise BipedgaError(f"{path}: cannot read spec: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise BipedgaError(f"{path}: not a text file (spec files are UTF-8 YAML)") from None
-    if not text.strip():
-        raise BipedgaError(f"{path}: spec file is empty")
-    try:
-        data = yaml.safe_load(text)
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_duplicates(node, source)
+        return loader.construct_document(node)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise BipedgaError(f"{path}: not valid YAML{where}") from None
-    return parse_spec(data, source=str(path))
+        problem = f": {exc.problem}" if getattr(exc, "problem", None) else ""
+        raise BipedgaError(f"{source}: not valid YAML{where}{problem}") from None
+    except (ValueError, OverflowError, TypeError) as exc:  # a constructor's, e.g. the date 2001-13-45
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise BipedgaError(f"{source}: not valid YAML: {first}") from None
+    finally:
+        loader.dispose()
+
+
+def read_yaml_file(path: str | Path, what: str = "spec") -> Any:
+    """Read a YAML file of kind `what` ('spec', 'sweep') with `safe_yaml`'s rules; at most MAX_YAML_BYTES are read."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            size = os.fstat(fh.fileno()).st_size
+            if size > MAX_YAML_BYTES:
+                raise BipedgaError(f"{path}: {what} file is {size / 2**20:.1f} MiB, larger than the "
+                                   f"{_LIMIT_TEXT} limit")
+            raw = fh.read(MAX_YAML_BYTES + 1)  # bounded: /dev/zero or a growing file is refused too
+    except FileNotFoundError:
+        raise BipedgaError(f"{path}: {what} file not found") from None
+    except IsADirectoryError:
+        raise BipedgaError(f"{path}: is a directory, not a {what} file") from None
+    except OSError as exc:
+        raise BipedgaError(f"{path}: cannot read {what}: {exc.strerror}") from None
+    if len(raw) > MAX_YAML_BYTES:
+        raise BipedgaError(f"{path}: {what} file is larger than the {_LIMIT_TEXT} limit")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise BipedgaError(f"{path}: not a text file ({what} files are UTF-8 YAML)") from None
+    if not text.strip():
+        raise BipedgaError(f"{path}: {what} file is empty")
+    return safe_yaml(text, str(path))
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and validate a YAML spec file."""
+    return parse_spec(read_yaml_file(path, "spec"), source=str(path))
 
 
 def spec_from_text(text: str, source: str = "spec") -> Spec:
-    """Parse a spec stored as YAML text (in an HDF5 attribute)."""
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError:
-        raise BipedgaError(f"{source}: stored spec is not valid YAML") from None
-    return parse_spec(data, source=source)
+    """Parse a spec stored as YAML text (in an HDF5 attribute), with the same rules as a spec file."""
+    return parse_spec(safe_yaml(text, source), source=source)
 
 
 def dump_spec(spec: Spec) -> str:
