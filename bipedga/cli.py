@@ -40,6 +40,27 @@ def main(version: bool = typer.Option(False, "--version", callback=_version, is_
     """bipedga: rerun, inspect and extend the bilaterally decoupled biped experiment."""
 
 
+#: Upper bound of `robustness --trials` (trials per level; 1000 already gives a fraction to 0.1 %).
+MAX_TRIALS = 1000
+
+
+def _check_count(option: str, value: int | None, low: int, field: str | None = None, high: int | None = None) -> None:
+    """Refuse a count option outside [low, high], naming the option and the bound (high: a spec field's bound)."""
+    from bipedga.spec import upper_bound
+
+    high = upper_bound(field) if field is not None else high
+    if value is not None and not low <= value <= high:
+        raise BipedgaError(f"{option} must be between {low} and {high}, got {value}")
+
+
+def _check_options(**values: int | None) -> None:
+    """evolve's and resume's count options, refused by option name before any file is read."""
+    fields = {"workers": (0, "run.workers"), "seed": (0, "run.seed"), "replicates": (1, "run.replicates"),
+              "generations": (1, "ga.generations")}
+    for name, value in values.items():
+        _check_count(f"--{name}", value, *fields[name])
+
+
 def _spec_with(spec_path: Path, **run_overrides):
     from bipedga.spec import load_spec
 
@@ -81,6 +102,7 @@ def evolve(
     With --resume, SPEC and the options must match the run's spec.yaml (only where evaluations
     run may change); the first difference is named.
     """
+    _check_options(workers=workers, seed=seed, replicates=replicates, generations=generations)
     spec = _spec_with(spec_path, seed=seed, replicates=replicates, workers=workers, generations=generations,
                       executor=executor or ("dask" if scheduler else None), scheduler=scheduler)
     _run_evolution(spec, out or Path("runs") / spec.name, overwrite=overwrite, resume=resume)
@@ -99,6 +121,7 @@ def resume(
     """Continue every unfinished replicate of RUN_DIR from its last complete generation (or extend it)."""
     from bipedga.spec import load_spec
 
+    _check_options(workers=workers, replicates=replicates, generations=generations)
     if not (run_dir / "spec.yaml").is_file():
         _fail(f"{run_dir}: no run to resume (spec.yaml missing)")
     spec = load_spec(run_dir / "spec.yaml")
@@ -175,6 +198,7 @@ def replay(
     """Re-simulate a champion: check it reproduces its stored fitness bit for bit, then re-run, analyse, film."""
     from bipedga import replay as rp
 
+    _check_count("--steps", steps, 1, "episode.steps")
     options = rp.VideoOptions(video, fps, speed, *_size(size)) if video is not None else None
     rep = rp.replay(champion, steps=steps, video=options, gui=gui)
     if out is not None:
@@ -205,6 +229,7 @@ def plot(
     """Draw the paper's figures (Figs 4-17) for every replicate in RUN_DIR."""
     from bipedga.plots import plot_run
 
+    _check_count("--steps", steps, 1, "episode.steps")
     for path in plot_run(run_dir, out, fmt, steps=steps, progress=_loading):
         console.print(f"wrote {path}", highlight=False)
 
@@ -220,6 +245,7 @@ def report(
     """The paper's results table: stable walkers, fitness, 5000-step re-runs, heading and phase, per run directory."""
     from bipedga import report as rp
 
+    _check_count("--steps", steps, 1, "episode.steps")
     reports = rp.build_report(run_dirs, steps=steps, progress=_loading)
     console.print(rp.rich_table(reports, paper=paper))
     for path in rp.write_report(reports, out if out is not None else rp.default_out(run_dirs), paper=paper):
@@ -237,6 +263,7 @@ def compare(
     from bipedga.plots import compare_figure, save_figure
     from bipedga.report import default_out
 
+    _check_count("--steps", steps, 1, "episode.steps")
     if len(run_dirs) < 2:
         raise BipedgaError("compare needs at least two run directories")
     conditions = [cp.load_condition(d, steps=steps, progress=_loading) for d in run_dirs]
@@ -281,8 +308,10 @@ def robustness(
     from bipedga.plots import robustness_figure, save_figure
     from bipedga.replay import load_champion
 
-    if steps < 1 or trials < 1 or workers < 0:
-        raise BipedgaError("--steps and --trials must be at least 1, --workers at least 0")
+    _check_count("--steps", steps, 1, "episode.steps")
+    _check_count("--trials", trials, 1, high=MAX_TRIALS)
+    _check_count("--seed", seed, 0, "run.seed")
+    _check_count("--workers", workers, 0, "run.workers")
     champ, spec = load_champion(champion)
     executor = make_executor(spec.run.model_copy(update={"workers": workers, "executor": "local"}))
     try:

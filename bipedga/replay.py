@@ -23,6 +23,10 @@ VIDEO_SUFFIXES = (".mp4", ".gif")
 CAMERA_LAG = 0.5  # s; the camera follows the waist through this low-pass, so the sideways rocking does not shake it
 
 
+#: Largest video width or height, pixels (8K); a frame is width x height x 3 bytes in memory.
+MAX_VIDEO_SIDE = 8192
+
+
 @dataclass(frozen=True)
 class VideoOptions:
     """How a replay is filmed: `speed` 1 is real time; frames are taken every round(speed / (fps * dt)) steps."""
@@ -166,8 +170,9 @@ def gui_world() -> World:
 def _check_video(video: VideoOptions) -> None:
     if video.path.suffix.lower() not in VIDEO_SUFFIXES:
         raise BipedgaError(f"{video.path}: a video file must end in .mp4 or .gif")
-    if video.width < 16 or video.height < 16 or video.width % 2 or video.height % 2:
-        raise BipedgaError(f"video size {video.width}x{video.height}: width and height must be even and at least 16")
+    if not (16 <= video.width <= MAX_VIDEO_SIDE and 16 <= video.height <= MAX_VIDEO_SIDE) or video.width % 2 or video.height % 2:
+        raise BipedgaError(f"video size {video.width}x{video.height}: width and height must be even, "
+                           f"at least 16 and at most {MAX_VIDEO_SIDE}")
     if not (video.fps > 0 and video.speed > 0):
         raise BipedgaError("video fps and speed must be positive")
     if not video.path.parent.is_dir():

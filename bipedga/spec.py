@@ -88,7 +88,7 @@ class PhysicsSpec(_Section):
 class EpisodeSpec(_Section):
     """One evaluation of a genome."""
 
-    steps: int = Field(2000, ge=1, description="[P] Time steps of one evaluation.")
+    steps: int = Field(2000, ge=1, le=1_000_000, description="[P] Time steps of one evaluation.")
     initial_command_steps: int = Field(10, ge=0, description="[P] Steps during which the genome's 6 initial commands are held before the networks take over.")
     max_yaw: float = Field(0.9, gt=0, description="[P] Stop when the waist turns more than this from its initial heading, rad (a twist).")
     fall_height: float | None = Field(None, description="[P] Stop when the waist's centre of mass falls below this height, ul; default (null) is the initial knee height.")
@@ -99,11 +99,11 @@ class EpisodeSpec(_Section):
 class GASpec(_Section):
     """The genetic algorithm of Section 4."""
 
-    population: int = Field(200, ge=4, description="[P] Genomes per generation.")
-    generations: int = Field(300, ge=1, description="[P] Generations per replicate (generation 0 is the random one).")
+    population: int = Field(200, ge=4, le=100_000, description="[P] Genomes per generation.")
+    generations: int = Field(300, ge=1, le=100_000, description="[P] Generations per replicate (generation 0 is the random one).")
     keep_fraction: float = Field(0.5, gt=0, lt=1, description="[D] Fraction of the fittest kept each generation with their fitness (100 of 200).")
     crossover_fraction: float = Field(0.25, ge=0, lt=1, description="[D] Fraction of the population made by pairwise one-point crossover (25 pairs, 50 children of 200); the rest of the new genomes are mutated copies.")
-    tournament_size: int = Field(3, ge=1, description="[P] Tournament size for choosing parents among the kept genomes.")
+    tournament_size: int = Field(3, ge=1, le=1000, description="[P] Tournament size for choosing parents among the kept genomes.")
     mutations_per_genome: float = Field(7.0, gt=0, description="[P] Mean number of genes replaced in a mutated copy; each gene mutates with probability this / genome length.")
     mutate_crossover_children: bool = Field(False, description="[U] Whether crossover children are also mutated.")
     decimals: int = Field(2, ge=0, le=15, description="[P] Gene values are rounded to this many decimals.")
@@ -136,12 +136,12 @@ class RecordSpec(_Section):
 class RunSpec(_Section):
     """Replicates, seeding and where evaluations run."""
 
-    seed: int = Field(0, ge=0, description="[U] Run seed; replicate r's generation g draws from a generator seeded by (seed, r, g).")
-    replicates: int = Field(6, ge=1, description="[P] Independent evolutionary runs (the paper ran 6).")
-    workers: int = Field(2, ge=0, description="[U] Worker processes for evaluations; 0 evaluates in the main process.")
+    seed: int = Field(0, ge=0, le=2**63 - 1, description="[U] Run seed; replicate r's generation g draws from a generator seeded by (seed, r, g).")
+    replicates: int = Field(6, ge=1, le=1000, description="[P] Independent evolutionary runs (the paper ran 6).")
+    workers: int = Field(2, ge=0, le=1024, description="[U] Worker processes for evaluations; 0 evaluates in the main process.")
     executor: Literal["local", "dask"] = Field("local", description="[U] 'local': a pool of worker processes; 'dask': a dask.distributed cluster.")
     scheduler: str | None = Field(None, description="[U] Address of a Dask scheduler (tcp://HOST:PORT); null starts a local cluster with `workers` workers.")
-    chunk_size: int = Field(2, ge=1, description="[U] Genomes sent to a worker in one hand-off; small, so that episodes of very different lengths (a fall at step 100, a walk of 2000) still balance over the workers. Results never depend on it.")
+    chunk_size: int = Field(2, ge=1, le=100_000, description="[U] Genomes sent to a worker in one hand-off; small, so that episodes of very different lengths (a fall at step 100, a walk of 2000) still balance over the workers. Results never depend on it.")
     recycle_after: int = Field(5000, ge=0, description="[U] Replace local workers after this many evaluations each, bounding any memory growth; 0 never.")
 
 
@@ -176,8 +176,21 @@ class Spec(_Section):
         return hashlib.sha256(yaml.safe_dump(data, sort_keys=True).encode()).hexdigest()[:16]
 
 
+def upper_bound(field: str) -> int | float:
+    """The largest value a spec field accepts ('episode.steps' -> 1000000), for options that feed or mirror it."""
+    section, name = field.split(".")
+    info = type(getattr(Spec(), section)).model_fields[name]
+    return next(m.le for m in info.metadata if getattr(m, "le", None) is not None)
+
+
 def _field_path(loc: tuple[Any, ...]) -> str:
     return ".".join(str(p) for p in loc if not str(p).startswith("function-")) or "(top level)"
+
+
+def _short(value: Any, width: int = 60) -> str:
+    """repr of a refused value, cut short: a 4000-digit population is named, not printed."""
+    text = repr(value)
+    return text if len(text) <= width else f"{text[:width - 20]}...({len(text)} characters)"
 
 
 def parse_spec(data: Any, source: str = "spec") -> Spec:
@@ -193,7 +206,7 @@ def parse_spec(data: Any, source: str = "spec") -> Spec:
         if err["type"] == "extra_forbidden":
             msg = "unknown field"
         got = err.get("input")
-        got_txt = "" if isinstance(got, dict) or err["type"] == "missing" else f", got {got!r}"
+        got_txt = "" if isinstance(got, dict) or err["type"] == "missing" else f", got {_short(got)}"
         raise BipedgaError(f"{source}: {_field_path(err['loc'])}: {msg}{got_txt}{more}") from None
 
 
