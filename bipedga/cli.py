@@ -138,7 +138,10 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     from bipedga.evolve import GenerationStatus, prepare_run_dir
     from bipedga.evolve import evolve as run_evolve
     from bipedga.executor import make_executor
+    from bipedga.limits import check_resources
 
+    # Before anything starts or is written: a run too big for this machine's memory or disk.
+    check_resources(spec, run_dir)
     # The executor first: a Dask scheduler that cannot be reached leaves no run directory behind.
     executor = make_executor(spec.run)
     try:
