@@ -25,8 +25,10 @@ import h5py
 import numpy as np
 
 from bipedga import __version__
+from bipedga import controller as ctl
 from bipedga.body import JOINT_NAMES
 from bipedga.errors import BipedgaError
+from bipedga.spec import MAX_YAML_BYTES, spec_from_text
 
 FORMAT = "bipedga-run"
 FORMAT_VERSION = 1
@@ -114,10 +116,92 @@ def _open(path: Path, kind: str | None, mode: str = "r") -> h5py.File:
             raise BipedgaError(f"{path}: written in bipedga file format {version}; this bipedga reads format {FORMAT_VERSION}")
         if kind is not None and f.attrs.get("kind") != kind:
             raise BipedgaError(f"{path}: is a bipedga {f.attrs.get('kind')} file, not {a_noun}")
+        _check_layout(path, f, str(f.attrs.get("kind")))
     except BaseException:
         f.close()
         raise
     return f
+
+
+#: Columns per step accepted in a stored trajectory (the widest field today is the 8 hidden
+#: outputs; the bound leaves room for larger networks and still caps a row at 32 KiB).
+_MAX_TRAJECTORY_COLUMNS = 4096
+
+
+@dataclass(frozen=True)
+class _Dims:
+    """The sizes a file's stored spec allows its datasets."""
+
+    genome_length: int
+    population: int
+    generations: int
+    steps: int
+
+
+def _stored_dims(path: Path, f: h5py.File, kind: str) -> _Dims:
+    """The stored spec, parsed with the spec loader's rules, as the dataset sizes it allows."""
+    if "spec" not in f.attrs:
+        raise BipedgaError(f"{path}: {kind} file is incomplete or damaged (no stored spec)")
+    attr = f.attrs.get_id("spec")
+    if attr.shape not in ((), (1,)) or attr.dtype.itemsize > MAX_YAML_BYTES:
+        raise BipedgaError(f"{path}: {kind} file is damaged: its stored spec claims shape {attr.shape} of {attr.dtype}")
+    text = f.attrs["spec"]
+    text = text.decode("utf-8", "replace") if isinstance(text, bytes) else str(text)
+    dims = _DIMS_SEEN.get(text)
+    if dims is None:
+        spec = spec_from_text(text, source=f"{path} (stored spec)")
+        dims = _Dims(ctl.architecture(spec.controller).genome_length, spec.ga.population, spec.ga.generations,
+                     spec.episode.steps)
+        if len(_DIMS_SEEN) >= 64:
+            _DIMS_SEEN.clear()
+        _DIMS_SEEN[text] = dims
+    return dims
+
+
+#: Stored spec texts already parsed (a run's files share one; parsing is pure Python, a few ms).
+_DIMS_SEEN: dict[str, _Dims] = {}
+
+
+def _expect(path: Path, ds: h5py.Dataset, *dims: tuple[int, int]) -> None:
+    """Refuse a dataset whose shape (or element size) is not within `dims`, each (low, high) inclusive, before it is read."""
+    shape = ds.shape or ()
+    fits = len(shape) == len(dims) and all(lo <= n <= hi for n, (lo, hi) in zip(shape, dims))
+    if not fits or ds.dtype.itemsize > 8:
+        allowed = "(" + ", ".join(str(lo) if lo == hi else f"{lo}..{hi}" for lo, hi in dims) + ")"
+        raise BipedgaError(f"{path}: {ds.name} claims shape {shape} of {ds.dtype}, but its stored spec allows "
+                           f"{allowed} of at most 8-byte numbers; the file is damaged or was edited")
+
+
+def _check_layout(path: Path, f: h5py.File, kind: str) -> None:
+    """Refuse a file whose datasets claim sizes its stored spec does not allow (genome length, population,
+    generations), before any data is read: a few edited bytes of metadata could otherwise ask for terabytes."""
+    if kind not in ("champion", "evolution"):
+        return
+    try:
+        d = _stored_dims(path, f, kind)
+        L = d.genome_length
+        if kind == "champion":
+            _expect(path, f["genome"], (L, L))
+            return
+        G = d.generations
+        done = int(f.attrs["generations_complete"])
+        if not 0 <= done <= G:
+            raise BipedgaError(f"{path}: evolution file claims {done} complete generations, but its stored spec "
+                               f"has {G}; the file is damaged or was edited")
+        g, c = f["generations"], f["champions"]
+        fit = g["fitness"]
+        _expect(path, fit, (0, G), (1, d.population))
+        P = fit.shape[1]
+        _expect(path, g["genomes"], (0, G), (P, P), (L, L))
+        _expect(path, g["steps"], (0, G), (P, P))
+        _expect(path, g["stop_reason"], (0, G), (P, P))
+        _expect(path, c["fitness"], (0, G))
+        _expect(path, c["genome"], (0, G), (L, L))
+        if len(c["trajectories"]) > G:
+            raise BipedgaError(f"{path}: evolution file stores {len(c['trajectories'])} champion trajectories for "
+                               f"at most {G} generations; the file is damaged or was edited")
+    except (KeyError, ValueError, TypeError) as exc:
+        raise BipedgaError(f"{path}: {kind} file is incomplete or damaged ({exc})") from None
 
 
 def in_use(path: Path) -> bool:
@@ -184,7 +268,18 @@ def _write_trajectory(group: h5py.Group, trajectory: dict[str, np.ndarray | Pack
     group.attrs["foot_names"] = ["left", "right"]
 
 
-def _read_trajectory(group: h5py.Group) -> dict[str, np.ndarray]:
+def _read_trajectory(path: Path, group: h5py.Group) -> dict[str, np.ndarray]:
+    """A stored trajectory, each array's shape checked against the stored spec's steps before it is read."""
+    steps = _stored_dims(path, group.file, str(group.file.attrs.get("kind"))).steps
+    for name in group:
+        ds = group[name]
+        if not isinstance(ds, h5py.Dataset):
+            raise BipedgaError(f"{path}: {group.name}/{name} is not a dataset; the file is damaged or was edited")
+        columns = int(np.prod(ds.shape[1:])) if ds.ndim > 1 else 1
+        if ds.ndim >= 1 and columns <= _MAX_TRAJECTORY_COLUMNS:
+            _expect(path, ds, (0, steps), *((n, n) for n in ds.shape[1:]))
+        else:
+            _expect(path, ds, (0, steps), (1, _MAX_TRAJECTORY_COLUMNS))
     return {name: group[name][()] for name in group}
 
 
@@ -287,7 +382,7 @@ def read_champion(path: Path, with_trajectory: bool = True) -> Champion:
     with _open(path, "champion") as f:
         try:
             a = f.attrs
-            traj = _read_trajectory(f["trajectory"]) if with_trajectory and "trajectory" in f else None
+            traj = _read_trajectory(path, f["trajectory"]) if with_trajectory and "trajectory" in f else None
             return Champion(str(a["spec"]), str(a["controller"]), int(a["seed"]), int(a["replicate"]),
                             int(a["generation"]), float(a["fitness"]), int(a["steps"]), int(a["stop_reason"]),
                             f["genome"][()], traj, path)
@@ -489,6 +584,6 @@ def read_trajectory(path: Path, generation: int) -> dict[str, np.ndarray]:
         if key not in f:
             raise BipedgaError(f"{path}: no trajectory stored for generation {generation}")
         try:
-            return _read_trajectory(f[key])
+            return _read_trajectory(Path(path), f[key])
         except _H5_ERRORS as exc:
             raise BipedgaError(f"{path}: trajectory of generation {generation} is damaged ({_reason(exc)})") from None
