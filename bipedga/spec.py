@@ -278,10 +278,10 @@ def _check_duplicates(node: yaml.Node, source: str, path: str = "") -> None:
         for key, value in node.value:
             name = key.value if isinstance(key, yaml.ScalarNode) else None
             if name is not None:
-                line = seen.setdefault((key.tag, name), _line(key))
-                if line != _line(key):
+                if (key.tag, name) in seen:
                     where = f"{path}.{name}" if path else name
-                    raise BipedgaError(f"{source}: duplicate key '{where}' at lines {line} and {_line(key)}")
+                    raise BipedgaError(f"{source}: duplicate key '{where}' at lines {seen[key.tag, name]} and {_line(key)}")
+                seen[key.tag, name] = _line(key)
             _check_duplicates(value, source, f"{path}.{name}" if path else str(name))
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
