@@ -3,8 +3,9 @@
 `evolve` and `resume` call `check_resources` before anything is written, so a run too big for
 the machine is refused in one line instead of dying in numpy or on a full disk halfway; a sweep
 can call it for every point before running the first. The estimates are arithmetic on the
-spec's counts (no simulation, no files read), and deliberately upper bounds where the size is
-certain (generation data is counted uncompressed) but not where it depends on the run (with
+spec's counts (no simulation, no files read). Memory is counted as held (raw arrays); disk as
+a lower bound of what the run certainly writes, so that no run that would fit is refused:
+compressed data at a better compression than bipedga's files show, and (with
 `record.champion_trajectories: changed` only the trajectories that are stored whatever happens
 are counted: one per replicate's evolution file; later ones are checked before each write by
 the store).
@@ -25,6 +26,11 @@ from bipedga.spec import Spec
 
 #: Bytes stored per genome and generation besides its genes: fitness (f8), steps (i4), stop reason (i1).
 _PER_GENOME = 8 + 4 + 1
+#: Bytes a gene takes on disk at least: genomes are gzip-compressed, and 2-decimal genes shrink about
+#: 7x (results/: 1.1 B a gene), so the disk check counts 1, not 8, and refuses no run that would fit.
+_GENE_BYTES_ON_DISK = 1
+#: Fraction of a trajectory's raw size it takes on disk at least (results/: about 0.9; half is safe).
+_TRAJECTORY_ON_DISK = 0.5
 #: Copies of a generation's genomes the main process holds at once (current, offspring, the
 #: genomes sent to workers, the known-genome table).
 _GENOME_COPIES = 4
@@ -55,8 +61,8 @@ class Estimate:
     """What one run holds, in bytes."""
 
     trajectory: int  # one champion's recorded trajectory
-    evolution_file: int  # one replicate's evolution.h5
-    disk: tuple[Term, ...]  # everything the run writes
+    evolution_file: int  # one replicate's evolution.h5, at least
+    disk: tuple[Term, ...]  # everything the run writes, at least (compressed data at a safe lower bound)
     memory: tuple[Term, ...]  # the peak held in memory by the main process and the local workers
 
     @property
@@ -82,14 +88,15 @@ def estimate(spec: Spec) -> Estimate:
     P, G, R = spec.ga.population, spec.ga.generations, spec.run.replicates
     traj = trajectory_bytes(spec)
     mode = spec.record.champion_trajectories
-    generation = P * (8 * length + _PER_GENOME) + 8 * (length + 1)  # + the champion's fitness and genome
+    generation = P * (_GENE_BYTES_ON_DISK * length + _PER_GENOME) + 8 * (length + 1)  # + the champion's fitness and genome
     stored_trajectories = {"all": G, "changed": 1, "none": 0}[mode]
-    evolution = G * generation + stored_trajectories * traj
-    champion = traj + 8 * length  # best.h5: the genome and its trajectory (recorded in every mode)
+    traj_disk = int(_TRAJECTORY_ON_DISK * traj)
+    evolution = G * generation + stored_trajectories * traj_disk
+    champion = traj_disk + 8 * length  # best.h5: the genome and its trajectory (recorded in every mode)
     traj_fields = ("episode.steps", "run.replicates") + (("record.champion_trajectories", "ga.generations") if mode == "all" else ())
     disk = (
         Term("generation data", R * G * generation, ("ga.population", "ga.generations", "run.replicates")),
-        Term("trajectories", R * stored_trajectories * traj, traj_fields),
+        Term("trajectories", R * stored_trajectories * traj_disk, traj_fields),
         Term("champion files", (R + 1) * champion, ("episode.steps", "run.replicates")),
     )
     local = spec.run.executor == "local" or spec.run.scheduler is None
@@ -188,7 +195,7 @@ def check_resources(spec: Spec, run_dir: Path) -> Estimate:
     if free is not None:
         need = est.disk_bytes - _size_under(run_dir)
         if need > free:
-            raise BipedgaError(f"{run_dir}: the run would write about {human(est.disk_bytes)} "
+            raise BipedgaError(f"{run_dir}: the run would write at least {human(est.disk_bytes)} "
                                f"({_describe(spec, _largest(est.disk))}; one replicate's evolution file "
                                f"{human(est.evolution_file)}), but {human(free)} is free there")
     return est
