@@ -40,6 +40,27 @@ def main(version: bool = typer.Option(False, "--version", callback=_version, is_
     """bipedga: rerun, inspect and extend the bilaterally decoupled biped experiment."""
 
 
+#: Upper bound of `robustness --trials` (trials per level; 1000 already gives a fraction to 0.1 %).
+MAX_TRIALS = 1000
+
+
+def _check_count(option: str, value: int | None, low: int, field: str | None = None, high: int | None = None) -> None:
+    """Refuse a count option outside [low, high], naming the option and the bound (high: a spec field's bound)."""
+    from bipedga.spec import upper_bound
+
+    high = upper_bound(field) if field is not None else high
+    if value is not None and not low <= value <= high:
+        raise BipedgaError(f"{option} must be between {low} and {high}, got {value}")
+
+
+def _check_options(**values: int | None) -> None:
+    """evolve's and resume's count options, refused by option name before any file is read."""
+    fields = {"workers": (0, "run.workers"), "seed": (0, "run.seed"), "replicates": (1, "run.replicates"),
+              "generations": (1, "ga.generations")}
+    for name, value in values.items():
+        _check_count(f"--{name}", value, *fields[name])
+
+
 def _spec_with(spec_path: Path, **run_overrides):
     from bipedga.spec import load_spec
 
@@ -81,6 +102,7 @@ def evolve(
     With --resume, SPEC and the options must match the run's spec.yaml (only where evaluations
     run may change); the first difference is named.
     """
+    _check_options(workers=workers, seed=seed, replicates=replicates, generations=generations)
     spec = _spec_with(spec_path, seed=seed, replicates=replicates, workers=workers, generations=generations,
                       executor=executor or ("dask" if scheduler else None), scheduler=scheduler)
     _run_evolution(spec, out or Path("runs") / spec.name, overwrite=overwrite, resume=resume)
@@ -99,6 +121,7 @@ def resume(
     """Continue every unfinished replicate of RUN_DIR from its last complete generation (or extend it)."""
     from bipedga.spec import load_spec
 
+    _check_options(workers=workers, replicates=replicates, generations=generations)
     if not (run_dir / "spec.yaml").is_file():
         _fail(f"{run_dir}: no run to resume (spec.yaml missing)")
     spec = load_spec(run_dir / "spec.yaml")
@@ -115,7 +138,10 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     from bipedga.evolve import GenerationStatus, prepare_run_dir
     from bipedga.evolve import evolve as run_evolve
     from bipedga.executor import make_executor
+    from bipedga.limits import check_resources
 
+    # Before anything starts or is written: a run too big for this machine's memory or disk.
+    check_resources(spec, run_dir)
     # The executor first: a Dask scheduler that cannot be reached leaves no run directory behind.
     executor = make_executor(spec.run)
     try:
@@ -235,6 +261,7 @@ def replay(
     """Re-simulate a champion: check it reproduces its stored fitness bit for bit, then re-run, analyse, film."""
     from bipedga import replay as rp
 
+    _check_count("--steps", steps, 1, "episode.steps")
     options = rp.VideoOptions(video, fps, speed, *_size(size)) if video is not None else None
     rep = rp.replay(champion, steps=steps, video=options, gui=gui)
     if out is not None:
@@ -265,6 +292,7 @@ def plot(
     """Draw the paper's figures (Figs 4-17) for every replicate in RUN_DIR."""
     from bipedga.plots import plot_run
 
+    _check_count("--steps", steps, 1, "episode.steps")
     for path in plot_run(run_dir, out, fmt, steps=steps, progress=_loading):
         console.print(f"wrote {path}", highlight=False)
 
@@ -281,6 +309,7 @@ def report(
     from bipedga import report as rp
     from bipedga.sweep import is_sweep_dir
 
+    _check_count("--steps", steps, 1, "episode.steps")
     if len(run_dirs) == 1 and is_sweep_dir(run_dirs[0]):  # a sweep's table, from its stored re-runs
         _sweep_outputs(run_dirs[0], write=False)
         return
@@ -301,6 +330,7 @@ def compare(
     from bipedga.plots import compare_figure, save_figure
     from bipedga.report import default_out
 
+    _check_count("--steps", steps, 1, "episode.steps")
     if len(run_dirs) < 2:
         raise BipedgaError("compare needs at least two run directories")
     conditions = [cp.load_condition(d, steps=steps, progress=_loading) for d in run_dirs]
@@ -345,8 +375,10 @@ def robustness(
     from bipedga.plots import robustness_figure, save_figure
     from bipedga.replay import load_champion
 
-    if steps < 1 or trials < 1 or workers < 0:
-        raise BipedgaError("--steps and --trials must be at least 1, --workers at least 0")
+    _check_count("--steps", steps, 1, "episode.steps")
+    _check_count("--trials", trials, 1, high=MAX_TRIALS)
+    _check_count("--seed", seed, 0, "run.seed")
+    _check_count("--workers", workers, 0, "run.workers")
     champ, spec = load_champion(champion)
     executor = make_executor(spec.run.model_copy(update={"workers": workers, "executor": "local"}))
     try:

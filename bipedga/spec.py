@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
+import sys
 from enum import Enum
 from pathlib import Path
 from typing import Any, Literal
@@ -87,7 +89,7 @@ class PhysicsSpec(_Section):
 class EpisodeSpec(_Section):
     """One evaluation of a genome."""
 
-    steps: int = Field(2000, ge=1, description="[P] Time steps of one evaluation.")
+    steps: int = Field(2000, ge=1, le=1_000_000, description="[P] Time steps of one evaluation.")
     initial_command_steps: int = Field(10, ge=0, description="[P] Steps during which the genome's 6 initial commands are held before the networks take over.")
     max_yaw: float = Field(0.9, gt=0, description="[P] Stop when the waist turns more than this from its initial heading, rad (a twist).")
     fall_height: float | None = Field(None, description="[P] Stop when the waist's centre of mass falls below this height, ul; default (null) is the initial knee height.")
@@ -106,11 +108,11 @@ class NetworkSpec(_Section):
 class GASpec(_Section):
     """The genetic algorithm of Section 4."""
 
-    population: int = Field(200, ge=4, description="[P] Genomes per generation.")
-    generations: int = Field(300, ge=1, description="[P] Generations per replicate (generation 0 is the random one).")
+    population: int = Field(200, ge=4, le=100_000, description="[P] Genomes per generation.")
+    generations: int = Field(300, ge=1, le=100_000, description="[P] Generations per replicate (generation 0 is the random one).")
     keep_fraction: float = Field(0.5, gt=0, lt=1, description="[D] Fraction of the fittest kept each generation with their fitness (100 of 200).")
     crossover_fraction: float = Field(0.25, ge=0, lt=1, description="[D] Fraction of the population made by pairwise one-point crossover (25 pairs, 50 children of 200); the rest of the new genomes are mutated copies.")
-    tournament_size: int = Field(3, ge=1, description="[P] Tournament size for choosing parents among the kept genomes.")
+    tournament_size: int = Field(3, ge=1, le=1000, description="[P] Tournament size for choosing parents among the kept genomes.")
     mutations_per_genome: float = Field(7.0, gt=0, description="[P] Mean number of genes replaced in a mutated copy; each gene mutates with probability this / genome length.")
     mutate_crossover_children: bool = Field(False, description="[U] Whether crossover children are also mutated.")
     decimals: int = Field(2, ge=0, le=15, description="[P] Gene values are rounded to this many decimals.")
@@ -143,12 +145,12 @@ class RecordSpec(_Section):
 class RunSpec(_Section):
     """Replicates, seeding and where evaluations run."""
 
-    seed: int = Field(0, ge=0, description="[U] Run seed; replicate r's generation g draws from a generator seeded by (seed, r, g).")
-    replicates: int = Field(6, ge=1, description="[P] Independent evolutionary runs (the paper ran 6).")
-    workers: int = Field(2, ge=0, description="[U] Worker processes for evaluations; 0 evaluates in the main process.")
+    seed: int = Field(0, ge=0, le=2**63 - 1, description="[U] Run seed; replicate r's generation g draws from a generator seeded by (seed, r, g).")
+    replicates: int = Field(6, ge=1, le=1000, description="[P] Independent evolutionary runs (the paper ran 6).")
+    workers: int = Field(2, ge=0, le=1024, description="[U] Worker processes for evaluations; 0 evaluates in the main process.")
     executor: Literal["local", "dask"] = Field("local", description="[U] 'local': a pool of worker processes; 'dask': a dask.distributed cluster.")
     scheduler: str | None = Field(None, description="[U] Address of a Dask scheduler (tcp://HOST:PORT); null starts a local cluster with `workers` workers.")
-    chunk_size: int = Field(2, ge=1, description="[U] Genomes sent to a worker in one hand-off; small, so that episodes of very different lengths (a fall at step 100, a walk of 2000) still balance over the workers. Results never depend on it.")
+    chunk_size: int = Field(2, ge=1, le=100_000, description="[U] Genomes sent to a worker in one hand-off; small, so that episodes of very different lengths (a fall at step 100, a walk of 2000) still balance over the workers. Results never depend on it.")
     recycle_after: int = Field(5000, ge=0, description="[U] Replace local workers after this many evaluations each, bounding any memory growth; 0 never.")
 
 
@@ -184,8 +186,21 @@ class Spec(_Section):
         return hashlib.sha256(yaml.safe_dump(data, sort_keys=True).encode()).hexdigest()[:16]
 
 
+def upper_bound(field: str) -> int | float:
+    """The largest value a spec field accepts ('episode.steps' -> 1000000), for options that feed or mirror it."""
+    section, name = field.split(".")
+    info = type(getattr(Spec(), section)).model_fields[name]
+    return next(m.le for m in info.metadata if getattr(m, "le", None) is not None)
+
+
 def _field_path(loc: tuple[Any, ...]) -> str:
     return ".".join(str(p) for p in loc if not str(p).startswith("function-")) or "(top level)"
+
+
+def _short(value: Any, width: int = 60) -> str:
+    """repr of a refused value, cut short: a 4000-digit population is named, not printed."""
+    text = repr(value)
+    return text if len(text) <= width else f"{text[:width - 20]}...({len(text)} characters)"
 
 
 def parse_spec(data: Any, source: str = "spec") -> Spec:
@@ -201,34 +216,146 @@ def parse_spec(data: Any, source: str = "spec") -> Spec:
         if err["type"] == "extra_forbidden":
             msg = "unknown field"
         got = err.get("input")
-        got_txt = "" if isinstance(got, dict) or err["type"] == "missing" else f", got {got!r}"
+        got_txt = "" if isinstance(got, dict) or err["type"] == "missing" else f", got {_short(got)}"
         raise BipedgaError(f"{source}: {_field_path(err['loc'])}: {msg}{got_txt}{more}") from None
+
+
+#: Largest spec, sweep file or embedded spec text read, in bytes; a real spec is a few KiB.
+MAX_YAML_BYTES = 1024 * 1024
+#: Deepest nesting of mappings and sequences accepted; a spec needs 2, a sweep file a few more.
+MAX_YAML_DEPTH = 32
+_LIMIT_TEXT = f"{MAX_YAML_BYTES / 2**20:g} MiB"
+
+
+def _int_digit_limit() -> int:
+    """Python's int-string conversion limit (sys.get_int_max_str_digits, 4300 by default; Python 3.11+)."""
+    get = getattr(sys, "get_int_max_str_digits", None)
+    limit = get() if get is not None else 0
+    return limit if limit > 0 else 4300
+
+
+def _line(node_or_event: Any) -> int:
+    return node_or_event.start_mark.line + 1
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """PyYAML's SafeLoader, refusing what a hand-written spec never needs and a hostile one abuses.
+
+    Anchors and aliases are refused outright (no expansion, so no alias bomb); nesting is counted
+    while composing (PyYAML's composer recurses, so depth is also a stack bound); integers are
+    checked for length before int() sees them; duplicate keys are found in the composed tree,
+    where both lines are still known.
+    """
+
+    def __init__(self, text: str, source: str) -> None:
+        super().__init__(text)
+        self.source = source
+        self.depth = 0
+
+    def refuse(self, problem: str) -> BipedgaError:
+        return BipedgaError(f"{self.source}: {problem}")
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
+            raise self.refuse(f"YAML anchors and aliases (&, *) are not accepted, line {_line(event)}")
+        if not isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            return super().compose_node(parent, index)
+        self.depth += 1
+        if self.depth > MAX_YAML_DEPTH:
+            raise self.refuse(f"nested more than {MAX_YAML_DEPTH} levels deep, line {_line(event)}")
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
+        body = node.value.replace("_", "").lstrip("+-")
+        digits = len(body[2:] if body[:2].lower() in ("0x", "0o", "0b") else body)
+        limit = _int_digit_limit()
+        if digits > limit:
+            raise self.refuse(f"integer of {digits} digits at line {_line(node)} (at most {limit})")
+        return super().construct_yaml_int(node)
+
+
+_StrictLoader.add_constructor("tag:yaml.org,2002:int", _StrictLoader.construct_yaml_int)
+
+
+def _check_duplicates(node: yaml.Node, source: str, path: str = "") -> None:
+    """Refuse a mapping that sets a key twice, at any level, naming the key and both lines."""
+    if isinstance(node, yaml.MappingNode):
+        seen: dict[tuple[str, str], int] = {}
+        for key, value in node.value:
+            name = key.value if isinstance(key, yaml.ScalarNode) else None
+            if name is not None:
+                if (key.tag, name) in seen:
+                    where = f"{path}.{name}" if path else name
+                    raise BipedgaError(f"{source}: duplicate key '{where}' at lines {seen[key.tag, name]} and {_line(key)}")
+                seen[key.tag, name] = _line(key)
+            _check_duplicates(value, source, f"{path}.{name}" if path else str(name))
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _check_duplicates(item, source, f"{path}[{i}]")
+
+
+def safe_yaml(text: str, source: str) -> Any:
+    """Parse untrusted YAML text (a spec, a sweep file, a spec stored in HDF5) into plain data.
+
+    Refused, each with one line naming `source` and the problem: text over MAX_YAML_BYTES,
+    anchors and aliases, nesting deeper than MAX_YAML_DEPTH, integers longer than Python's
+    int-string limit, a key set twice in one mapping, and anything that is not valid YAML.
+    """
+    if len(text) > MAX_YAML_BYTES or len(text.encode("utf-8", "surrogatepass")) > MAX_YAML_BYTES:
+        raise BipedgaError(f"{source}: larger than {_LIMIT_TEXT}, the limit for YAML files and texts")
+    loader = _StrictLoader(text, source)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_duplicates(node, source)
+        return loader.construct_document(node)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        problem = f": {exc.problem}" if getattr(exc, "problem", None) else ""
+        raise BipedgaError(f"{source}: not valid YAML{where}{problem}") from None
+    except (ValueError, OverflowError, TypeError) as exc:  # a constructor's, e.g. the date 2001-13-45
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise BipedgaError(f"{source}: not valid YAML: {first}") from None
+    finally:
+        loader.dispose()
+
+
+def read_yaml_file(path: str | Path, what: str = "spec") -> Any:
+    """Read a YAML file of kind `what` ('spec', 'sweep') with `safe_yaml`'s rules; at most MAX_YAML_BYTES are read."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            size = os.fstat(fh.fileno()).st_size
+            if size > MAX_YAML_BYTES:
+                raise BipedgaError(f"{path}: {what} file is {size / 2**20:.1f} MiB, larger than the "
+                                   f"{_LIMIT_TEXT} limit")
+            raw = fh.read(MAX_YAML_BYTES + 1)  # bounded: /dev/zero or a growing file is refused too
+    except FileNotFoundError:
+        raise BipedgaError(f"{path}: {what} file not found") from None
+    except IsADirectoryError:
+        raise BipedgaError(f"{path}: is a directory, not a {what} file") from None
+    except OSError as exc:
+        raise BipedgaError(f"{path}: cannot read {what}: {exc.strerror}") from None
+    if len(raw) > MAX_YAML_BYTES:
+        raise BipedgaError(f"{path}: {what} file is larger than the {_LIMIT_TEXT} limit")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise BipedgaError(f"{path}: not a text file ({what} files are UTF-8 YAML)") from None
+    if not text.strip():
+        raise BipedgaError(f"{path}: {what} file is empty")
+    return safe_yaml(text, str(path))
 
 
 def load_spec(path: str | Path) -> Spec:
     """Read and validate a YAML spec file."""
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise BipedgaError(f"{path}: spec file not found") from None
-    except IsADirectoryError:
-        raise BipedgaError(f"{path}: is a directory, not a spec file") from None
-    except OSError as exc:
-        raise BipedgaError(f"{path}: cannot read spec: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise BipedgaError(f"{path}: not a text file (spec files are UTF-8 YAML)") from None
-    if not text.strip():
-        raise BipedgaError(f"{path}: spec file is empty")
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise BipedgaError(f"{path}: not valid YAML{where}") from None
-    return parse_spec(data, source=str(path))
+    return parse_spec(read_yaml_file(path, "spec"), source=str(path))
 
 
 #: Fields added after runs were stored, with the value that reproduces those runs. A stored spec
@@ -254,12 +381,9 @@ def with_legacy_fields(data: Any) -> Any:
 
 
 def spec_from_text(text: str, source: str = "spec") -> Spec:
-    """Parse a spec stored as YAML text (in an HDF5 attribute); fields it predates take their legacy values."""
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError:
-        raise BipedgaError(f"{source}: stored spec is not valid YAML") from None
-    return parse_spec(with_legacy_fields(data), source=source)
+    """Parse a spec stored as YAML text (in an HDF5 attribute), with the same rules as a spec file;
+    fields it predates take their legacy values."""
+    return parse_spec(with_legacy_fields(safe_yaml(text, source)), source=source)
 
 
 def dump_spec(spec: Spec) -> str:
@@ -292,34 +416,9 @@ def reference_table() -> str:
     return "\n".join(rows)
 
 
-# -- YAML documents other than specs (sweep files); kept here, the one module that imports YAML --
-def read_yaml_file(path: str | Path, what: str) -> Any:
-    """The data of a YAML file (`what` names it in errors: 'sweep file'); a one-line BipedgaError naming the
-    file when it is missing, unreadable, empty or not YAML."""
-    path = Path(path)
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise BipedgaError(f"{path}: {what} not found") from None
-    except IsADirectoryError:
-        raise BipedgaError(f"{path}: is a directory, not a {what}") from None
-    except UnicodeDecodeError:
-        raise BipedgaError(f"{path}: not a text file ({what}s are UTF-8 YAML)") from None
-    except OSError as exc:
-        raise BipedgaError(f"{path}: cannot read the {what}: {exc.strerror}") from None
-    if not text.strip():
-        raise BipedgaError(f"{path}: {what} is empty")
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise BipedgaError(f"{path}: not valid YAML{f' at line {mark.line + 1}' if mark is not None else ''}") from None
-
-
 def yaml_values(text: str, source: str) -> list[Any]:
     """Comma-separated YAML values ('30,45,60', '[-0.2,0.2],[-0.6,0.6]') as a list, read as one flow sequence."""
     try:
-        values = yaml.safe_load(f"[{text}]")
-    except yaml.YAMLError:
+        return safe_yaml(f"[{text}]", source)
+    except BipedgaError:
         raise BipedgaError(f"{source}: values {text!r} are not comma-separated YAML values") from None
-    return values

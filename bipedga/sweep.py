@@ -45,6 +45,7 @@ from bipedga.evolve import (
     write_run_best,
 )
 from bipedga.executor import Executor, InlineExecutor
+from bipedga.limits import check_resources
 from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, yaml_values
 
 MAX_POINTS = 10_000  # a bigger grid is almost surely a typo (a list where a range was meant), not a screen
@@ -193,7 +194,7 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
     """Read a sweep file, add or replace grid axes from `--set FIELD=V1,V2` options, apply `execution`
     (run settings of where evaluations run) to every point, and validate every point's spec."""
     path = Path(path)
-    data = read_yaml_file(path, "sweep file")
+    data = read_yaml_file(path, "sweep")
     if not isinstance(data, dict):
         raise BipedgaError(f"{path}: a sweep file must be a YAML mapping (base/spec, grid, overrides, rerun_steps)")
     data = dict(data)
@@ -326,6 +327,8 @@ def prepare_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> N
     """Create (or reopen) the sweep directory, its manifest and every point's run directory."""
     out = Path(out)
     check_out_dir(sweep, out, overwrite, resume)
+    for p in sweep.points:  # before anything is written: a point too big for this machine
+        check_resources(p.spec, out / p.name)
     try:
         if overwrite and out.is_dir() and any(out.iterdir()):
             shutil.rmtree(out)

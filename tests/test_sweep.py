@@ -334,7 +334,7 @@ def test_the_stepper_rule_starts_at_its_named_number_of_alternations(stop, below
 def test_first_walker_generation_is_the_first_stored_champion_that_walks(tmp_path):
     path = tmp_path / "evolution.h5"
     population, length = 4, 60
-    writer = store.EvolutionWriter.create(path, {"seed": 0, "replicate": 0}, population, length)
+    writer = store.EvolutionWriter.create(path, {"seed": 0, "replicate": 0, "spec": "name: x"}, population, length)
     falls, walks = STOP_REASONS.index("fall"), STOP_REASONS.index("completed")
     stored = {0: (gait(300), falls), 2: (gait(300, touchdowns=4, speed=0.3), falls), 3: (gait(2000, 38, 0.5), walks)}
     for g in range(5):
