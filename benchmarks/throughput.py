@@ -74,7 +74,8 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
         log.commands = []
         episode.evaluate(spec, genome, world=log)
         parts = split_genome(genome, spec.controller)
-        logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau), log.commands))
+        logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau,
+                                        spec.physics.merge_fixed_links), log.commands))
     log.commands = None
     # Per replay/evaluation rates; each figure is their median, which a moment of noise on a
     # shared machine (one slow segment of a tenth of a second) does not move.

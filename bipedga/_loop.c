@@ -163,6 +163,8 @@ typedef struct {
     int body, ground;
     int joints[6], dofs[6], feet[2];
     int need_feet;
+    int feet_merged;    /* a merged leg: the foot's centre lies foot_offset along the link's z from its centre of mass */
+    double foot_offset;
     double touch_tolerance; /* a contact point further apart than this is not a touch */
     /* after a read */
     double angles[6], pos[3], orn[4], feet_x[2];
@@ -191,7 +193,14 @@ static int read_state(Robot *r)
         for (int k = 0; k < 2; k++) {
             if (!api.link_state(r->sm, status, r->feet[k], &ls))
                 return 0;
-            r->feet_x[k] = ls.m_worldPosition[0];
+            if (r->feet_merged) {
+                /* sim.World.foot_positions: p + R(q) (0, 0, d), x component, the same operations */
+                const double *p = ls.m_worldPosition, *o = ls.m_worldOrientation; /* the link frame's are floats */
+                double x = o[0], y = o[1], z = o[2], w = o[3];
+                r->feet_x[k] = p[0] + 2.0 * (x * z + w * y) * r->foot_offset;
+            } else {
+                r->feet_x[k] = ls.m_worldPosition[0]; /* a separate foot's centre of mass is its centre */
+            }
         }
     }
     b3Handle cmd = api.contact_init(r->sm);
@@ -256,22 +265,22 @@ static int buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *name
 /* run(client, body, ground, joints, dofs, feet, arch, n_nets, n_inputs, n_hidden, cross,
  *     w_hidden, w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
  *     kp, max_torque, min_z, max_yaw, n_steps, n_initial, airborne_from, need_feet,
- *     position_input_scale, touch_tolerance)
+ *     position_input_scale, touch_tolerance, feet_merged, foot_offset)
  * -> (steps_run, stop_reason, x0, x_end, (foot0_x left, right), (foot_x left, right))
  * Feet are read only with need_feet (global sensing, a feet fitness); otherwise their entries are nan. */
 static PyObject *run(PyObject *self, PyObject *args)
 {
     unsigned long long client;
-    int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet;
+    int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet, feet_merged;
     int joints[6], dofs[6], feet[2];
     PyObject *o_wh, *o_wo, *o_init, *o_sg, *o_so, *o_mg, *o_mo;
-    double kp, tau, min_z, max_yaw, pos_scale, touch_tol;
-    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOddddiiipdd", &client, &body, &ground,
+    double kp, tau, min_z, max_yaw, pos_scale, touch_tol, foot_offset;
+    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOddddiiipddpd", &client, &body, &ground,
                           &joints[0], &joints[1], &joints[2], &joints[3], &joints[4], &joints[5],
                           &dofs[0], &dofs[1], &dofs[2], &dofs[3], &dofs[4], &dofs[5], &feet[0], &feet[1],
                           &arch, &n_nets, &n_in, &h, &cross, &o_wh, &o_wo, &o_init, &o_sg, &o_so, &o_mg, &o_mo,
                           &kp, &tau, &min_z, &max_yaw, &n_steps, &n_initial, &airborne_from, &need_feet,
-                          &pos_scale, &touch_tol))
+                          &pos_scale, &touch_tol, &feet_merged, &foot_offset))
         return NULL;
     if (!api.bound) {
         PyErr_SetString(PyExc_RuntimeError, "bind() first");
@@ -300,7 +309,7 @@ static PyObject *run(PyObject *self, PyObject *args)
     double *sg = b_sg.buf, *so = b_so.buf, *mg = b_mg.buf, *mo = b_mo.buf;
 
     Robot r = {.sm = (b3Handle)(uintptr_t)client, .body = body, .ground = ground, .need_feet = need_feet,
-               .touch_tolerance = touch_tol};
+               .touch_tolerance = touch_tol, .feet_merged = feet_merged, .foot_offset = foot_offset};
     memcpy(r.joints, joints, sizeof joints);
     memcpy(r.dofs, dofs, sizeof dofs);
     memcpy(r.feet, feet, sizeof feet);

@@ -21,6 +21,9 @@ JOINT_NAMES: tuple[str, ...] = (
     "right_hip_roll", "right_hip_pitch", "right_knee",
 )
 FOOT_LINKS: tuple[str, str] = ("left_foot", "right_foot")
+#: The links each leg's fixed joints (shank, ankle) join rigidly, knee to foot; with merged fixed
+#: links they are one link named after the foot (FOOT_LINKS), whose frame is the knee's.
+MERGED_PARTS: tuple[str, ...] = ("knee_socket", "lower_leg", "foot")
 SIDES: tuple[str, str] = ("left", "right")
 #: The three evolved parts, in the order of the genome's morphology genes.
 EVOLVED_PARTS: tuple[str, ...] = ("lower_leg", "upper_leg", "waist")
@@ -106,10 +109,71 @@ def _set_shape(link: ET.Element, xyz: tuple[float, float, float], **geometry: fl
             shape.set(key, _fmt(v))
 
 
+def foot_drop(body: BodySpec) -> float:
+    """Distance from the knee axis down the lower leg to the foot's axis (the foot's centre), ul."""
+    return body.knee_height - body.foot_radius
+
+
+def _merge_leg(root: ET.Element, links: dict[str, ET.Element], joints: dict[str, ET.Element], side: str) -> None:
+    """Make the knee socket, lower leg and foot of one leg (joined by the fixed joints shank and
+    ankle) one link named after the foot, in the knee socket's frame (the knee joint's child frame).
+
+    The link carries the parts' combined mass, centre of mass and inertia tensor (parallel-axis
+    theorem) and every part's collision and visual shape at its place. The parts' centres lie on
+    the link's z axis and their principal axes along the link's axes (the foot's cylinder axis
+    along x), so the combined tensor about the combined centre is diagonal. Numbers are written
+    to 17 significant digits: they are computed, not read from the base file.
+    """
+    names = [f"{side}_{p}" for p in MERGED_PARTS]
+    parts = [links[n] for n in names]
+    shank, ankle = joints[f"{side}_shank"], joints[f"{side}_ankle"]
+    # Offset of each part's frame from the knee socket's frame: the fixed joints' origins, along z.
+    offsets = [0.0, float(shank.find("origin").get("xyz").split()[2])]
+    offsets.append(offsets[1] + float(ankle.find("origin").get("xyz").split()[2]))
+    masses, coms, diags = [], [], []
+    for link, dz in zip(parts, offsets):
+        inertial = link.find("inertial")
+        masses.append(float(inertial.find("mass").get("value")))
+        coms.append(dz + float(inertial.find("origin").get("xyz").split()[2]))
+        tensor = inertial.find("inertia")
+        diags.append([float(tensor.get(k)) for k in ("ixx", "iyy", "izz")])
+    m = sum(masses)
+    z = sum(mi * zi for mi, zi in zip(masses, coms)) / m
+    ixx = sum(d[0] + mi * (zi - z) ** 2 for mi, zi, d in zip(masses, coms, diags))
+    iyy = sum(d[1] + mi * (zi - z) ** 2 for mi, zi, d in zip(masses, coms, diags))
+    izz = sum(d[2] for d in diags)  # every centre on the z axis: no shift about z
+
+    merged = ET.Element("link", name=f"{side}_foot")
+    inertial = ET.SubElement(merged, "inertial")
+    ET.SubElement(inertial, "origin", xyz=f"0 0 {z!r}", rpy="0 0 0")
+    ET.SubElement(inertial, "mass", value=repr(m))
+    ET.SubElement(inertial, "inertia", ixx=repr(ixx), ixy="0", ixz="0", iyy=repr(iyy), iyz="0", izz=repr(izz))
+    for tag in ("visual", "collision"):
+        for link, dz in zip(parts, offsets):
+            elem = link.find(tag)
+            if elem is None:
+                continue
+            elem = ET.fromstring(ET.tostring(elem))
+            origin = elem.find("origin")
+            x, y, oz = (float(v) for v in origin.get("xyz").split())
+            origin.set("xyz", f"{x!r} {y!r} {dz + oz!r}")
+            merged.append(elem)
+    # Replace the three links by the merged one (where the knee socket was) and drop the fixed joints.
+    children = list(root)
+    root.insert(children.index(parts[0]), merged)
+    for link in parts:
+        root.remove(link)
+    root.remove(shank)
+    root.remove(ankle)
+    joints[f"{side}_knee"].find("child").set("link", merged.get("name"))
+
+
 @lru_cache(maxsize=1024)
-def build_urdf(body: BodySpec, morph: Morphology, max_torque: float) -> str:
+def build_urdf(body: BodySpec, morph: Morphology, max_torque: float, merge: bool = False) -> str:
     """URDF text of one individual: the base file with every number set from the spec and morphology.
 
+    merge: each leg's knee socket, lower leg and foot become one link (spec.physics.merge_fixed_links,
+    `_merge_leg`), the same rigid body for the physics with two links fewer to solve.
     Cached: a population shares few morphologies (3 genes of 201 values), and the XML work
     would otherwise be a noticeable part of setting up each evaluation.
     """
@@ -125,7 +189,7 @@ def build_urdf(body: BodySpec, morph: Morphology, max_torque: float) -> str:
 
     sphere = 0.4 * body.socket_mass * body.socket_radius**2
     foot_axial, foot_trans = _cylinder_inertia(body.foot_mass, body.foot_radius, body.foot_length)
-    foot_drop = body.knee_height - body.foot_radius  # knee axis to foot axis
+    drop = foot_drop(body)  # knee axis to foot axis
     ranges = dict(zip(JOINT_NAMES, joint_ranges(body)))
     for side in SIDES:
         for socket in ("hip_socket", "knee_socket"):
@@ -144,13 +208,15 @@ def build_urdf(body: BodySpec, morph: Morphology, max_torque: float) -> str:
         y = body.hip_separation / 2 * (1 if side == "left" else -1)
         joints[f"{side}_hip_roll"].find("origin").set("xyz", f"0 {_fmt(y)} 0")
         joints[f"{side}_knee"].find("origin").set("xyz", f"0 0 {_fmt(-seg)}")
-        joints[f"{side}_ankle"].find("origin").set("xyz", f"0 0 {_fmt(-foot_drop)}")
+        joints[f"{side}_ankle"].find("origin").set("xyz", f"0 0 {_fmt(-drop)}")
         for dof in ("hip_roll", "hip_pitch", "knee"):
             limit = joints[f"{side}_{dof}"].find("limit")
             lo, hi = ranges[f"{side}_{dof}"]
             limit.set("lower", _fmt(lo))
             limit.set("upper", _fmt(hi))
             limit.set("effort", _fmt(max_torque))
+        if merge:
+            _merge_leg(root, links, joints, side)
     return ET.tostring(root, encoding="unicode")
 
 

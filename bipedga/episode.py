@@ -102,7 +102,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
 
     world = world or process_world()
     slope = disturbance.slope if disturbance is not None else 0.0
-    world.build(spec, build_urdf(spec.body, morph, tau), visual_ground=on_step is not None, slope=slope)
+    world.build(spec, build_urdf(spec.body, morph, tau, spec.physics.merge_fixed_links), visual_ground=on_step is not None, slope=slope)
     noise_rng = np.random.default_rng(disturbance.seed) if disturbance is not None and disturbance.sensor_noise else None
     pushes = disturbance.pushes if disturbance is not None else {}
 
@@ -129,7 +129,8 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             _INPUT_LAYOUT[arch.controller], arch.n_nets, arch.n_inputs, arch.n_hidden, arch.cross,
             net.w_hidden, net.w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
             kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
-            arch.uses_global_sensors or feet_fitness, pos_scale, math.inf if tol is None else tol)
+            arch.uses_global_sensors or feet_fitness, pos_scale, math.inf if tol is None else tol,
+            world.foot_offset is not None, world.foot_offset or 0.0)
         return EpisodeResult(_fitness(reason, measure, x0, x_end, feet0, feet_end), steps_run, reason, None)
 
     state = world.read(record)

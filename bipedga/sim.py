@@ -43,7 +43,7 @@ def _import_pybullet_quietly():
 
 pb = _import_pybullet_quietly()
 
-from bipedga.body import FOOT_LINKS, JOINT_NAMES, start_height  # noqa: E402 - after pybullet, imported quietly above
+from bipedga.body import FOOT_LINKS, JOINT_NAMES, foot_drop, start_height  # noqa: E402 - after pybullet, imported quietly above
 from bipedga.spec import Spec  # noqa: E402
 
 URDF_FILES_KEPT = 64  # bodies whose URDF file a world keeps
@@ -83,6 +83,9 @@ class World:
         self._forces = [0.0] * 6  # the torque ceilings last sent, reused while unchanged
         self._native: int | None | bool = False  # C API handle, not looked up yet
         self.touch_tolerance = math.inf  # set from the spec by build()
+        # With merged fixed links the foot's centre is not the foot link's centre of mass: it lies
+        # this far along the link's z axis from it (set by build(); None for a separate foot link).
+        self.foot_offset: float | None = None
 
     # -- building -----------------------------------------------------------------
     def _urdf_file(self, urdf_text: str) -> str:
@@ -130,8 +133,10 @@ class World:
             self._decorated = visual_ground
             self._removed = 0
         pb.setGravity(-ph.gravity * math.sin(slope), 0, -ph.gravity * math.cos(slope), physicsClientId=c)
+        # Cone friction is always set: a kept world would otherwise carry the last episode's setting.
         pb.setPhysicsEngineParameter(fixedTimeStep=ph.time_step, numSolverIterations=ph.solver_iterations,
-                                     deterministicOverlappingPairs=1, physicsClientId=c)
+                                     deterministicOverlappingPairs=1, enableConeFriction=int(ph.cone_friction),
+                                     physicsClientId=c)
         pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution, physicsClientId=c)
 
         # Implicit cylinders: true round feet (by default PyBullet turns a URDF cylinder into a
@@ -156,6 +161,13 @@ class World:
         self.joints = [names[n] for n in JOINT_NAMES]
         self.dofs = [dofs[j] for j in self.joints]
         self.feet = [names[n] for n in FOOT_LINKS]
+        # A merged leg (body.build_urdf(merge=True)) has no lower-leg link; its foot link starts at the knee.
+        # Measured from the centre of mass: PyBullet reports a link's frame (getLinkState's 4, 5) in
+        # single precision, its centre of mass (0, 1) in double. The link's inertial frame is not rotated.
+        self.foot_offset = None
+        if "left_lower_leg" not in names:
+            com_z = pb.getDynamicsInfo(self.robot, self.feet[0], physicsClientId=c)[3][2]
+            self.foot_offset = -foot_drop(spec.body) - com_z
         for link in [-1] + list(range(pb.getNumJoints(self.robot, physicsClientId=c))):
             # Friction combines as a product in Bullet: the body's 1.0 leaves the ground's value.
             pb.changeDynamics(self.robot, link, lateralFriction=1.0, restitution=ph.restitution,
@@ -215,9 +227,21 @@ class World:
         return self._native
 
     def foot_positions(self) -> np.ndarray:
-        """(2, 3) world positions of the feet's centres."""
+        """(2, 3) world positions of the feet's centres (the foot cylinders' centres).
+
+        A separate foot link's centre of mass is its centre. A merged leg's centre of mass is not:
+        there it is moved by the foot's offset d along the link's z axis, p + R(q) (0, 0, d), with
+        the operations of _loop.c's read_state in the same order.
+        """
         ls = pb.getLinkStates(self.robot, self.feet, physicsClientId=self.client)
-        return np.array([s[0] for s in ls])
+        d = self.foot_offset
+        if d is None:
+            return np.array([s[0] for s in ls])
+        out = []
+        for s in ls:
+            (px, py, pz), (x, y, z, w) = s[0], s[1]
+            out.append((px + 2.0 * (x * z + w * y) * d, py + 2.0 * (y * z - w * x) * d, pz + (1.0 - 2.0 * (x * x + y * y)) * d))
+        return np.array(out)
 
     def apply_push(self, force: tuple[float, float, float]) -> None:
         """A force on the waist's centre of mass for the next step only."""

@@ -82,6 +82,8 @@ class PhysicsSpec(_Section):
     linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default).")
     angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default).")
     solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default).")
+    merge_fixed_links: bool = Field(True, description="[U] Each leg's knee socket, lower leg and foot (joined by fixed joints) are one link with their combined mass, centre of mass and inertia and all three collision shapes: the same rigid body, two links fewer for the solver. The foot's touch sensor reads that link's contacts, the foot's position is its cylinder's centre. false: three links, as runs stored before issue 14.")
+    cone_friction: bool = Field(True, description="[U] PyBullet's implicit cone friction (true, its default); false: the cheaper pyramid approximation.")
 
 
 class EpisodeSpec(_Section):
@@ -238,6 +240,8 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("network", "weight_scale"): 1.0,
     ("network", "position_input_scale"): 1.0,
     ("actuator", "output_map"): "range",
+    ("physics", "merge_fixed_links"): False,
+    ("physics", "cone_friction"): True,
 }
 
 

@@ -30,7 +30,7 @@ PHASES = (0.0, math.pi / 2, math.pi, -math.pi / 2)  # roll relative to pitch
 
 def run(world: World, spec: Spec, a: float, b: float, freq: float, phase: float) -> tuple[float, int, bool]:
     tau, kp, dt = spec.actuator.max_torque, spec.actuator.kp, spec.physics.time_step
-    world.build(spec, build_urdf(spec.body, morphology_from_genes(np.zeros(3), spec.body), tau))
+    world.build(spec, build_urdf(spec.body, morphology_from_genes(np.zeros(3), spec.body), tau, spec.physics.merge_fixed_links))
     state = world.read()
     for t in range(spec.episode.steps):
         w = 2 * math.pi * freq * t * dt

@@ -307,3 +307,115 @@ def test_spec_changes_reach_the_urdf():
     assert joints["left_knee"].find("origin").get("xyz") == "0 0 -1.2"
     assert [float(v) for v in joints["right_ankle"].find("origin").get("xyz").split()] == pytest.approx([0, 0, -1.1])
     assert body.start_height(spec.body) == pytest.approx(2.7)
+
+
+# -- merged fixed links (spec.physics.merge_fixed_links) -------------------------------
+
+
+def _tensor(inertia: ET.Element) -> np.ndarray:
+    """The symmetric 3x3 tensor of a URDF <inertia> element."""
+    return np.array([[float(inertia.get("i" + "".join(sorted(a + b)))) for b in "xyz"] for a in "xyz"])
+
+
+def _part_tensors(text: str, side: str) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    """(mass, centre in the knee socket's frame, 3x3 inertia about that centre in the knee frame) of the
+    knee socket, lower leg and foot of one leg of a URDF with separate links, from its numbers."""
+    root = ET.fromstring(text)
+    links = {link.get("name"): link for link in root.iter("link")}
+    joints = {j.get("name"): j for j in root.iter("joint")}
+    offset = np.zeros(3)
+    out = []
+    for part, joint in (("knee_socket", None), ("lower_leg", "shank"), ("foot", "ankle")):
+        if joint is not None:
+            origin = joints[f"{side}_{joint}"].find("origin")
+            assert origin.get("rpy") in (None, "0 0 0")
+            offset = offset + np.array([float(v) for v in origin.get("xyz").split()])
+        inertial = links[f"{side}_{part}"].find("inertial")
+        assert inertial.find("origin").get("rpy") in (None, "0 0 0")
+        t = inertial.find("inertia")
+        tensor = _tensor(t)
+        com = offset + np.array([float(v) for v in inertial.find("origin").get("xyz").split()])
+        out.append((float(inertial.find("mass").get("value")), com, tensor))
+    return out
+
+
+def _combined(parts) -> tuple[float, np.ndarray, np.ndarray]:
+    """Mass, centre and inertia tensor about the centre of rigidly joined parts (parallel-axis theorem)."""
+    m = sum(p[0] for p in parts)
+    c = sum(p[0] * p[1] for p in parts) / m
+    tensor = np.zeros((3, 3))
+    for mi, ci, ti in parts:
+        d = ci - c
+        tensor += ti + mi * (d @ d * np.eye(3) - np.outer(d, d))
+    return m, c, tensor
+
+
+@pytest.mark.parametrize("genes", [[0, 0, 0], [-1, 1, -1], [0.37, -0.81, 0.05]])
+def test_merged_leg_carries_the_parts_combined_mass_centre_and_inertia(world, make_spec, genes):
+    spec = make_spec()
+    m = body.morphology_from_genes(np.asarray(genes, float), spec.body)
+    separate = body.build_urdf(spec.body, m, spec.actuator.max_torque, merge=False)
+    merged = body.build_urdf(spec.body, m, spec.actuator.max_torque, merge=True)
+    links = {link.get("name"): link for link in ET.fromstring(merged).iter("link")}
+    assert sorted(links) == sorted({"waist", "left_hip_socket", "left_upper_leg", "left_foot",
+                                    "right_hip_socket", "right_upper_leg", "right_foot"})
+    world.build(spec, merged)
+    c = world.client
+    for side, link_index in zip(body.SIDES, world.feet):
+        mass, centre, tensor = _combined(_part_tensors(separate, side))
+        inertial = links[f"{side}_foot"].find("inertial")
+        t = inertial.find("inertia")
+        written = _tensor(t)
+        assert float(inertial.find("mass").get("value")) == pytest.approx(mass, rel=1e-12, abs=0)
+        np.testing.assert_allclose([float(v) for v in inertial.find("origin").get("xyz").split()], centre, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(written, tensor, rtol=1e-12, atol=1e-15)
+        # What PyBullet loaded: the same mass, centre of mass and principal moments.
+        d = pb.getDynamicsInfo(world.robot, link_index, physicsClientId=c)
+        assert d[0] == pytest.approx(mass, rel=1e-12)
+        np.testing.assert_allclose(d[3], centre, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(d[2], np.diag(tensor), rtol=1e-12)
+        # All three collision shapes stay on the merged link, at their places.
+        shapes = pb.getCollisionShapeData(world.robot, link_index, physicsClientId=c)
+        assert sorted(s[2] for s in shapes) == sorted([pb.GEOM_SPHERE, pb.GEOM_CYLINDER, pb.GEOM_CYLINDER])
+
+
+@pytest.mark.skipif(CHECK_URDF is None, reason="check_urdf not installed (Debian package liburdfdom-tools)")
+@pytest.mark.parametrize("genes", [[0, 0, 0], [-1, 1, -1]])
+def test_check_urdf_accepts_merged_legs(tmp_path, make_spec, genes):
+    spec = make_spec()
+    path = tmp_path / "merged.urdf"
+    path.write_text(body.build_urdf(spec.body, body.morphology_from_genes(np.asarray(genes, float), spec.body),
+                                    spec.actuator.max_torque, merge=True))
+    res = subprocess.run([CHECK_URDF, str(path)], check=False, capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "root Link: waist has 2 child(ren)" in res.stdout
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_merged_and_separate_legs_put_the_feet_in_the_same_place(make_spec, seed):
+    """The foot's centre of a merged leg is its cylinder's centre: the same point as a separate foot link's,
+    in the start pose and in any pose of waist and joints."""
+    spec = make_spec()
+    rng = np.random.default_rng(seed)
+    m = body.morphology_from_genes(_random_genes(seed), spec.body)
+    base_pos, base_orn = rng.uniform(-1, 1, 3) + [0, 0, 3], pb.getQuaternionFromEuler(rng.uniform(-0.6, 0.6, 3))
+    angles = rng.uniform(-0.4, 0.0, 6)
+    feet = {}
+    for merge in (False, True):
+        w = World()
+        try:
+            w.build(spec, body.build_urdf(spec.body, m, spec.actuator.max_torque, merge=merge))
+            assert (w.foot_offset is None) == (not merge)
+            start = w.foot_positions()
+            w.step()
+            touching = w.read().contact
+            pb.resetBasePositionAndOrientation(w.robot, base_pos, base_orn, physicsClientId=w.client)
+            for j, a in zip(w.joints, angles):
+                pb.resetJointState(w.robot, j, a, physicsClientId=w.client)
+            feet[merge] = (start, w.foot_positions(), touching)
+        finally:
+            w.close()
+    np.testing.assert_allclose(feet[True][0], feet[False][0], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(feet[True][0][:, 2], spec.body.foot_radius, atol=1e-9)
+    np.testing.assert_allclose(feet[True][1], feet[False][1], rtol=0, atol=1e-9)
+    assert feet[True][2] == feet[False][2] == (True, True)

@@ -48,13 +48,19 @@ def test_pybullets_handles_are_found_in_its_symbol_table():
     assert sim.World(compiled_loop=False).native_client() is None
 
 
+#: The engine settings of today's defaults and of the runs stored before them (issue 14).
+PHYSICS = {"defaults": {}, "previous": {"merge_fixed_links": False, "solver_iterations": 50, "cone_friction": True}}
+
+
+@pytest.mark.parametrize("physics", list(PHYSICS))
 @pytest.mark.parametrize("controller", CONTROLLERS)
 @pytest.mark.parametrize("fitness", ["waist", "feet", "rear_foot"])
-def test_compiled_and_python_loops_agree(make_spec, random_genome, python_world, controller, fitness):
-    """Random genomes (they fall, twist or run out of steps at every step count) and a stander, every architecture."""
+def test_compiled_and_python_loops_agree(make_spec, random_genome, python_world, controller, fitness, physics):
+    """Random genomes (they fall, twist or run out of steps at every step count) and a stander, every
+    architecture, with merged legs (the foot's centre moved from the link's centre of mass) and separate ones."""
     if sim.LOOP is None:
         pytest.skip("bipedga._loop not built")
-    spec = make_spec(controller=controller, episode={"steps": 300, "fitness": fitness})
+    spec = make_spec(controller=controller, episode={"steps": 300, "fitness": fitness}, physics=PHYSICS[physics])
     genomes = [random_genome(controller, seed=s) for s in range(6)] + [standing(controller)]
     reasons = set()
     for g in genomes:
