@@ -81,7 +81,7 @@ class PhysicsSpec(_Section):
     restitution: float = Field(0.0, ge=0, le=1, description="[U] Restitution of ground contacts (no bounce).")
     linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default).")
     angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default).")
-    solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default).")
+    solver_iterations: int = Field(10, ge=1, le=1000, description="[U] Constraint solver iterations per step. 10 cuts the bare physics per step to about 0.6 of PyBullet's default 50 (runs stored before issue 14) together with merge_fixed_links; the open-loop gaits' best distances stay within 10 % and no more episodes end unstable, though single gaits' distances change (benchmarks/physics_settings.py).")
     merge_fixed_links: bool = Field(True, description="[U] Each leg's knee socket, lower leg and foot (joined by fixed joints) are one link with their combined mass, centre of mass and inertia and all three collision shapes: the same rigid body, two links fewer for the solver. The foot's touch sensor reads that link's contacts, the foot's position is its cylinder's centre. false: three links, as runs stored before issue 14.")
     cone_friction: bool = Field(True, description="[U] PyBullet's implicit cone friction (true, its default); false: the cheaper pyramid approximation.")
 

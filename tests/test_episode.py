@@ -49,7 +49,7 @@ def sig(a):
 def test_control_loop_replayed_from_the_trajectory(make_spec, random_genome, controller):
     """Networks see the state after the previous step, scaled to [-1, 1], touch as +-1, and command to_range(output)."""
     spec = make_spec(controller=controller, episode={"steps": 120})
-    g = random_genome(controller, seed=11)
+    g = random_genome(controller, seed=12)  # one that stays up for every architecture (seed 11 hops off at 10 solver iterations)
     r = episode.evaluate(spec, g, record=True)
     tr = r.trajectory
     assert r.steps > 30
