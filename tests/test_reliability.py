@@ -588,11 +588,12 @@ def test_full_disk_fails_in_one_line_and_the_run_resumes_when_there_is_room(smal
 
 
 def test_file_size_limit_fails_in_one_line_and_the_run_resumes(tmp_path, bipedga_exe, spec_file, reference):
-    # RLIMIT_FSIZE (ulimit -f) makes writes past 300 KiB fail with EFBIG, like a full disk for one file.
+    # RLIMIT_FSIZE (ulimit -f) makes writes past 150 KiB fail with EFBIG, like a full disk for one file
+    # (the run's evolution files grow to about 200 KB).
     run_dir = tmp_path / "run"
 
     def limit() -> None:
-        resource.setrlimit(resource.RLIMIT_FSIZE, (300 * 1024, 300 * 1024))
+        resource.setrlimit(resource.RLIMIT_FSIZE, (150 * 1024, 150 * 1024))
 
     res = run_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir, preexec_fn=limit)
     line = fails(res, "File too large", run_dir)
