@@ -20,7 +20,6 @@ import argparse
 import importlib.util
 import itertools
 import math
-import sys
 import time
 from collections import Counter
 from pathlib import Path
@@ -30,7 +29,6 @@ import numpy as np
 from bipedga import controller as ctl
 from bipedga import episode
 from bipedga.body import build_urdf, morphology_from_genes
-from bipedga.controller import split_genome
 from bipedga.sim import World
 from bipedga.spec import Spec
 
@@ -88,16 +86,9 @@ def gait_us_per_step(world: World, spec: Spec, gait: tuple[float, float, float, 
 
 
 def logged_commands(spec: Spec, genomes: list[np.ndarray]) -> list[tuple[str, list[list[float]]]]:
-    log = throughput._CommandLog()
-    out = []
-    for g in genomes:
-        log.commands = []
-        episode.evaluate(spec, g, world=log)
-        parts = split_genome(g, spec.controller)
-        urdf = build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), spec.actuator.max_torque,
-                          spec.physics.merge_fixed_links)
-        out.append((urdf, log.commands))
-    log.close()
+    world = World()
+    out = [(urdf, commands) for _, urdf, commands in throughput.logged_commands(spec, genomes, world)]
+    world.close()
     return out
 
 

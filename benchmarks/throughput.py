@@ -9,6 +9,7 @@ on a busy machine; the absolute rates do not travel between machines.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
 import resource
@@ -40,46 +41,64 @@ def bench_genomes(spec: Spec) -> list[np.ndarray]:
     return genomes + [standing(spec.controller)]
 
 
-class _CommandLog(World):
-    """A world that remembers the motor commands an evaluation sends (its episodes run the Python loop)."""
+def _load(path: Path, name: str):
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
-    def __init__(self) -> None:
-        super().__init__(compiled_loop=False)
-        self.commands: list[list[float]] | None = None  # logging only while a list is set
 
-    def drive(self, target_velocities: list[float], max_torque: float) -> None:
-        if self.commands is not None:
-            self.commands.append(target_velocities)
-        super().drive(target_velocities, max_torque)
+#: The Python reference of the compiled step loop (tests/loop_oracle.py), timed as "python_loop".
+loop_oracle = _load(HERE.parent / "tests" / "loop_oracle.py", "loop_oracle")
+
+
+def logged_commands(spec: Spec, genomes: list[np.ndarray], world: World) -> list[tuple[np.ndarray, str, list[list[float]]]]:
+    """(genome, URDF, motor commands) of each genome's evaluation, from its recording.
+
+    The command of step t is kp (target_t - angle before step t), computed with the loop's
+    operations (tests/loop_oracle.py: np.subtract, then *= kp) from the recorded targets and
+    angles, so it is the very command the loop sent; the replays below check this (they must
+    retrace the evaluation to its last bit).
+    """
+    tau, kp = spec.actuator.max_torque, spec.actuator.kp
+    out = []
+    for genome in genomes:
+        parts = split_genome(genome, spec.controller)
+        urdf = build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau, spec.physics.merge_fixed_links)
+        world.build(spec, urdf)
+        before = world.read(False).angles  # the start pose, as the loop's first reading sees it
+        tr = episode.evaluate(spec, genome, record=True, world=world).trajectory
+        before = np.concatenate([before[None], tr["joint_angle"][:-1]])
+        commands = []
+        for target, angles in zip(tr["joint_target"], before):
+            v = np.subtract(target, angles)
+            v *= kp
+            commands.append(v.tolist())
+        out.append((genome, urdf, commands))
+    return out
 
 
 def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> dict[str, float]:
     """The limit and the full evaluation, timed alternately on the same genomes.
 
-    The limit: each genome's evaluation is run once to log its motor commands; the body is then
-    rebuilt and the log replayed open loop, one motor command and one stepSimulation per step,
-    with no sensors, networks or stop checks. The simulation is deterministic, so the body goes
-    through exactly the evaluation's states and contacts, and the difference to the full
-    evaluation (world building included) is what bipedga adds.
+    The limit: each genome's evaluation is recorded and its motor commands worked out
+    (logged_commands); the body is then rebuilt and the log replayed open loop, one motor
+    command and one stepSimulation per step, with no sensors, networks or stop checks. The
+    simulation is deterministic, so the body goes through exactly the evaluation's states and
+    contacts, and the difference to the full evaluation (world building included) is what
+    bipedga adds.
     Returns the median steps/s of the limit ("physics"), of full evaluations with the compiled loop
-    ("episode", what evolution runs) and with the Python loop ("python_loop", its reference), of
-    the replay with World.read after every step ("floor", the floor of any Python loop), and the
+    ("episode", what every episode runs) and with its Python oracle ("python_loop", tests/loop_oracle.py),
+    of the replay with World.read after every step ("floor", the floor of any Python loop), and the
     setup (world building) time per evaluation ("setup", s).
     """
-    log = _CommandLog()  # its episodes run the Python loop, which is where commands can be logged
     world = World()
     tau = spec.actuator.max_torque
-    logs = []
-    for genome in genomes:
-        log.commands = []
-        episode.evaluate(spec, genome, world=log)
-        parts = split_genome(genome, spec.controller)
-        logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau,
-                                        spec.physics.merge_fixed_links), log.commands))
-    log.commands = None
+    logs = logged_commands(spec, genomes, world)
     # Per replay/evaluation rates; each figure is their median, which a moment of noise on a
     # shared machine (one slow segment of a tenth of a second) does not move.
     rates: dict[str, list[float]] = {key: [] for key in ("physics", "floor", "episode", "python_loop")}
+    evaluators = {"episode": episode.evaluate, "python_loop": loop_oracle.evaluate}
     for _ in range(repeats):
         for genome, urdf, commands in logs:
             world.build(spec, urdf)
@@ -99,9 +118,9 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
                 world.step()
                 world.read(False)
             rates["floor"].append(len(commands) / (time.perf_counter() - t0))
-            for key, w in (("episode", world), ("python_loop", log)):
+            for key, evaluate in evaluators.items():
                 t0 = time.perf_counter()
-                r = episode.evaluate(spec, genome, world=w)
+                r = evaluate(spec, genome, world=world)
                 rates[key].append(r.steps / (time.perf_counter() - t0))
                 if r.steps != len(commands) or replayed != r.fitness:
                     raise RuntimeError(f"the replay did not retrace the evaluation ({key}): {len(commands)} steps to "
@@ -111,10 +130,8 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     for i in range(n_setup):
         world.build(spec, logs[i % len(logs)][1])
     setup = (time.perf_counter() - t0) / n_setup
-    compiled = world.native_client() is not None
     world.close()
-    log.close()
-    return {key: float(np.median(r)) for key, r in rates.items()} | {"setup": setup, "compiled": compiled}
+    return {key: float(np.median(r)) for key, r in rates.items()} | {"setup": setup}
 
 
 def evolve_evals_per_s(spec: Spec, executor) -> float:
@@ -212,7 +229,7 @@ def main() -> None:
         "read_floor_vs_physics": floor / physics,
         "python_loop_steps_per_s": loops["python_loop"],
         "python_loop_vs_physics": loops["python_loop"] / physics,
-        "compiled_loop": loops["compiled"],
+        "compiled_loop": True,  # every episode runs the compiled loop (kept for old readers of this output)
         "genomes": len(genomes),
         "cpus": os.cpu_count(),
         "quick": q,
@@ -222,8 +239,8 @@ def main() -> None:
         return
     rows = [("physics steps/s (stepSimulation, logged commands)", physics, ""),
             ("physics + state read per step (the floor)", floor, f"floor/physics {result['read_floor_vs_physics']:.3f}"),
-            ("episode steps/s, Python loop (the reference)", loops["python_loop"], f"python/physics {result['python_loop_vs_physics']:.3f}"),
-            ("episode steps/s (full evaluation)" + ("" if loops["compiled"] else ", NOT COMPILED"), ep_rate,
+            ("episode steps/s, Python oracle (tests/)", loops["python_loop"], f"python/physics {result['python_loop_vs_physics']:.3f}"),
+            ("episode steps/s (full evaluation)", ep_rate,
              f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
             ("evolve evals/s, 1 worker", rates[1], ""),
             ("evolve evals/s, 2 workers", rates[2], f"speed-up {result['speedup_2_workers']:.2f}x (target >= 1.85)"),

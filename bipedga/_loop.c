@@ -1,22 +1,24 @@
-/* The evaluation's step loop in C: the same operations as episode.evaluate's Python loop, in the
- * same order, without a Python call per step.
+/* Every episode's step loop, in C: evaluation, recording, replay, video/GUI and disturbances
+ * (episode.evaluate calls nothing else), so a physics or sensing change is made here once.
  *
- * Why: a step of the Python loop is ~46 us of physics and ~21 us of Python around it (three
+ * Why C: a step of a Python loop is ~40 us of physics and ~20 us of Python around it (three
  * PyBullet queries that build tuples, two tiny matrix products, a dozen numpy calls). Here the
  * queries go straight to PyBullet's C API (exported by the pybullet module itself), one state
- * request serves joints, waist and feet.
+ * request serves joints, waist and feet. Recording writes into an array Python hands in; a video
+ * or the GUI gets control after each step through a callback; neither costs a plain evaluation
+ * anything.
  *
- * Bit for bit the Python loop's results, by construction:
+ * Bit for bit the Python loop it replaced (kept as the oracle in tests/loop_oracle.py), by construction:
  * - PyBullet: the same commands with the same arguments as pybullet.c's setJointMotorControlArray
- *   (VELOCITY_CONTROL: desired velocity, kd 1.0, maximum force), stepSimulation, getJointStates /
- *   getBasePositionAndOrientation / getLinkStates (b3RequestActualStateCommandInit, no flags, which
- *   only copies state out) and getContactPoints(bodyA, bodyB).
+ *   (VELOCITY_CONTROL: desired velocity, kd 1.0, maximum force), applyExternalForce, stepSimulation,
+ *   getJointStates / getBasePositionAndOrientation / getLinkStates (b3RequestActualStateCommandInit,
+ *   no flags, which only copies state out) and getContactPoints(bodyA, bodyB).
  * - The network: controller.ordered_dot's sums in its order, and the C library's scalar tanh,
  *   which Network.step calls through math.tanh (no BLAS, no numpy SIMD tanh: both differ in
  *   the last bit between CPUs, so results would depend on the machine).
  * - Scalar arithmetic: one IEEE double operation per Python operation, left to right; built
  *   with -ffp-contract=off so no multiply-add is fused.
- * tests/test_loop.py checks the two loops against each other on every architecture.
+ * tests/test_loop.py checks the two against each other on every architecture, recorded and disturbed.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -94,6 +96,8 @@ static struct {
     void (*contact_body_b)(b3Handle, int);
     void (*contact_info)(b3Handle, struct b3ContactInformation *);
     int (*num_joints)(b3Handle, int);
+    b3Handle (*force_init)(b3Handle);
+    void (*force)(b3Handle, int, int, const double *, const double *, int);
     int bound;
 } api;
 
@@ -131,6 +135,8 @@ static PyObject *bind(PyObject *self, PyObject *args)
     SYM(contact_body_b, "b3SetContactFilterBodyB");
     SYM(contact_info, "b3GetContactPointInformation");
     SYM(num_joints, "b3GetNumJoints");
+    SYM(force_init, "b3ApplyExternalForceCommandInit");
+    SYM(force, "b3ApplyExternalForce");
 #undef SYM
     /* dlopen(RTLD_NOLOAD) took a reference; the library stays loaded for the process anyway. */
     api.bound = 1;
@@ -157,6 +163,8 @@ enum { ARCH_LEGS, ARCH_GLOBAL, ARCH_BOTH_SIDES, ARCH_MONOLITHIC }; /* how inputs
 #define MAX_NETS 2
 #define MAX_Z 32
 #define MAX_H 8
+/* A recorded step's row: the columns of episode.TRAJECTORY_FIELDS in order, then the hidden outputs. */
+#define RECORD_FIELDS 41
 
 typedef struct {
     b3Handle sm;
@@ -167,7 +175,7 @@ typedef struct {
     double foot_offset;
     double touch_tolerance; /* a contact point further apart than this is not a touch */
     /* after a read */
-    double angles[6], pos[3], orn[4], feet_x[2];
+    double angles[6], velocities[6], pos[3], orn[4], feet_pos[2][3];
     int contact[2];
 } Robot;
 
@@ -187,19 +195,25 @@ static int read_state(Robot *r)
         if (!api.joint_state(r->sm, status, r->joints[j], &js))
             return 0;
         r->angles[j] = js.m_jointPosition;
+        r->velocities[j] = js.m_jointVelocity;
     }
     if (r->need_feet) {
         struct b3LinkState ls;
         for (int k = 0; k < 2; k++) {
             if (!api.link_state(r->sm, status, r->feet[k], &ls))
                 return 0;
+            const double *p = ls.m_worldPosition; /* centre of mass, double; the link frame's are floats */
+            double *f = r->feet_pos[k];
             if (r->feet_merged) {
-                /* sim.World.foot_positions: p + R(q) (0, 0, d), x component, the same operations */
-                const double *p = ls.m_worldPosition, *o = ls.m_worldOrientation; /* the link frame's are floats */
-                double x = o[0], y = o[1], z = o[2], w = o[3];
-                r->feet_x[k] = p[0] + 2.0 * (x * z + w * y) * r->foot_offset;
+                /* sim.World.foot_positions: p + R(q) (0, 0, d), the same operations in the same order */
+                const double *o = ls.m_worldOrientation;
+                double x = o[0], y = o[1], z = o[2], w = o[3], d = r->foot_offset;
+                f[0] = p[0] + 2.0 * (x * z + w * y) * d;
+                f[1] = p[1] + 2.0 * (y * z - w * x) * d;
+                f[2] = p[2] + (1.0 - 2.0 * (x * x + y * y)) * d;
             } else {
-                r->feet_x[k] = ls.m_worldPosition[0]; /* a separate foot's centre of mass is its centre */
+                for (int i = 0; i < 3; i++)
+                    f[i] = p[i]; /* a separate foot's centre of mass is its centre */
             }
         }
     }
@@ -250,70 +264,107 @@ static void vtanh(const double *in, double *out, int n)
         out[i] = tanh(in[i]);
 }
 
-static int buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *name)
+/* A contiguous float64 buffer of n values (n < 0: any multiple of -n); None gives an empty view
+ * when optional. Returns the number of values, or -1 with an exception set. */
+static Py_ssize_t buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *name, int writable, int optional)
 {
-    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+    view->obj = NULL;
+    view->buf = NULL;
+    if (optional && obj == Py_None)
         return 0;
-    if (view->itemsize != 8 || strcmp(view->format, "d") != 0 || view->len != n * 8) {
-        PyErr_Format(PyExc_ValueError, "%s must be %zd contiguous float64 values", name, n);
-        PyBuffer_Release(view);
-        return 0;
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0)) < 0) {
+        view->obj = NULL;
+        return -1;
     }
-    return 1;
+    Py_ssize_t got = view->len / 8;
+    if (view->itemsize != 8 || strcmp(view->format, "d") != 0 || (n >= 0 ? got != n : got % -n != 0)) {
+        PyErr_Format(PyExc_ValueError, "%s must be %s%zd contiguous float64 values", name, n >= 0 ? "" : "a multiple of ",
+                     n >= 0 ? n : -n);
+        PyBuffer_Release(view);
+        view->obj = NULL;
+        return -1;
+    }
+    return got;
 }
 
 /* run(client, body, ground, joints, dofs, feet, arch, n_nets, n_inputs, n_hidden, cross,
- *     w_hidden, w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
+ *     w_hidden, w_output, initial_targets, initial_motor, sense_gain, sense_offset, motor_gain, motor_offset,
  *     kp, max_torque, min_z, max_yaw, n_steps, n_initial, airborne_from, need_feet,
- *     position_input_scale, touch_tolerance, feet_merged, foot_offset)
+ *     position_input_scale, touch_tolerance, feet_merged, foot_offset, time_step,
+ *     record, noise, pushes, on_step, world_frame)
  * -> (steps_run, stop_reason, x0, x_end, (foot0_x left, right), (foot_x left, right))
- * Feet are read only with need_feet (global sensing, a feet fitness); otherwise their entries are nan. */
+ *
+ * The one step loop of every episode (episode.evaluate); the optional parts cost nothing when None:
+ * - record: a writable float64 (n_steps, RECORD_FIELDS + hidden neurons) array; row t gets the state
+ *   after step t (episode.TRAJECTORY_FIELDS' columns in order, then the hidden outputs).
+ * - noise: (n_steps - n_initial, 6) float64, added to the scaled joint-angle sensors of the steps the
+ *   networks drive (drawn beforehand in Python, so the generator's stream is the Python loop's).
+ * - pushes: (k, 4) float64 rows (step, fx, fy, fz) in increasing step: the force on the waist's centre
+ *   of mass during that step (pybullet.applyExternalForce in world_frame, as sim.World.apply_push).
+ * - on_step: called as on_step(t, position, orientation, angles, velocities, contact) after each step's
+ *   read, with the interpreter held; the loop runs without it otherwise. An exception ends the episode.
+ * Feet are read only with need_feet (global sensing, a feet fitness, recording); otherwise their entries are nan. */
 static PyObject *run(PyObject *self, PyObject *args)
 {
     unsigned long long client;
-    int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet, feet_merged;
+    int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet, feet_merged, world_frame;
     int joints[6], dofs[6], feet[2];
-    PyObject *o_wh, *o_wo, *o_init, *o_sg, *o_so, *o_mg, *o_mo;
-    double kp, tau, min_z, max_yaw, pos_scale, touch_tol, foot_offset;
-    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOddddiiipddpd", &client, &body, &ground,
+    PyObject *o_wh, *o_wo, *o_init, *o_motor0, *o_sg, *o_so, *o_mg, *o_mo, *o_rec, *o_noise, *o_push, *on_step;
+    double kp, tau, min_z, max_yaw, pos_scale, touch_tol, foot_offset, dt;
+    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOOddddiiipddpddOOOOi", &client, &body, &ground,
                           &joints[0], &joints[1], &joints[2], &joints[3], &joints[4], &joints[5],
                           &dofs[0], &dofs[1], &dofs[2], &dofs[3], &dofs[4], &dofs[5], &feet[0], &feet[1],
-                          &arch, &n_nets, &n_in, &h, &cross, &o_wh, &o_wo, &o_init, &o_sg, &o_so, &o_mg, &o_mo,
+                          &arch, &n_nets, &n_in, &h, &cross, &o_wh, &o_wo, &o_init, &o_motor0, &o_sg, &o_so, &o_mg, &o_mo,
                           &kp, &tau, &min_z, &max_yaw, &n_steps, &n_initial, &airborne_from, &need_feet,
-                          &pos_scale, &touch_tol, &feet_merged, &foot_offset))
+                          &pos_scale, &touch_tol, &feet_merged, &foot_offset, &dt, &o_rec, &o_noise, &o_push, &on_step,
+                          &world_frame))
         return NULL;
     if (!api.bound) {
         PyErr_SetString(PyExc_RuntimeError, "bind() first");
         return NULL;
     }
     int n_z = n_in + 1 + h * (cross ? 2 : 1), n_out = 6 / n_nets;
-    if (n_nets < 1 || n_nets > MAX_NETS || h < 1 || h > MAX_H || n_z > MAX_Z || 6 % n_nets) {
+    if (n_nets < 1 || n_nets > MAX_NETS || h < 1 || h > MAX_H || n_z > MAX_Z || 6 % n_nets || n_steps < 0) {
         PyErr_SetString(PyExc_ValueError, "architecture out of the compiled loop's range");
         return NULL;
     }
-    Py_buffer b_wh, b_wo, b_init, b_sg, b_so, b_mg, b_mo;
-    Py_buffer *views[7] = {&b_wh, &b_wo, &b_init, &b_sg, &b_so, &b_mg, &b_mo};
-    PyObject *objs[7] = {o_wh, o_wo, o_init, o_sg, o_so, o_mg, o_mo};
-    Py_ssize_t sizes[7] = {(Py_ssize_t)n_z * h, (Py_ssize_t)(h + 1) * n_out, 6, 6, 6, 6, 6};
-    const char *names[7] = {"w_hidden", "w_output", "initial_targets", "sense_gain", "sense_offset", "motor_gain", "motor_offset"};
-    int got = 0;
-    for (; got < 7; got++)
-        if (!buffer(objs[got], views[got], sizes[got], names[got]))
-            break;
-    if (got < 7) {
-        for (int i = 0; i < got; i++)
-            PyBuffer_Release(views[i]);
+    if (on_step != Py_None && !PyCallable_Check(on_step)) {
+        PyErr_SetString(PyExc_TypeError, "on_step must be callable or None");
         return NULL;
     }
-    double *w_hidden = b_wh.buf, *w_output = b_wo.buf, *initial = b_init.buf;
-    double *sg = b_sg.buf, *so = b_so.buf, *mg = b_mg.buf, *mo = b_mo.buf;
+    int width = RECORD_FIELDS + n_nets * h;
+    Py_ssize_t n_noise = n_steps > n_initial ? n_steps - n_initial : 0;
+    enum { N_BUF = 11 };
+    Py_buffer views[N_BUF];
+    PyObject *objs[N_BUF] = {o_wh, o_wo, o_init, o_motor0, o_sg, o_so, o_mg, o_mo, o_rec, o_noise, o_push};
+    Py_ssize_t sizes[N_BUF] = {(Py_ssize_t)n_z * h, (Py_ssize_t)(h + 1) * n_out, 6, 6, 6, 6, 6, 6,
+                               (Py_ssize_t)n_steps * width, n_noise * 6, -4};
+    const char *names[N_BUF] = {"w_hidden", "w_output", "initial_targets", "initial_motor", "sense_gain", "sense_offset",
+                                "motor_gain", "motor_offset", "record", "noise", "pushes"};
+    Py_ssize_t counts[N_BUF];
+    int got = 0;
+    for (; got < N_BUF; got++)
+        if ((counts[got] = buffer(objs[got], &views[got], sizes[got], names[got], got == 8, got >= 8)) < 0)
+            break;
+    if (got < N_BUF) {
+        for (int i = 0; i < got; i++)
+            if (views[i].obj != NULL)
+                PyBuffer_Release(&views[i]);
+        return NULL;
+    }
+    double *w_hidden = views[0].buf, *w_output = views[1].buf, *initial = views[2].buf, *motor0 = views[3].buf;
+    double *sg = views[4].buf, *so = views[5].buf, *mg = views[6].buf, *mo = views[7].buf;
+    double *rec = views[8].buf;
+    const double *noise = views[9].buf, *push = views[10].buf;
+    Py_ssize_t n_push = counts[10] / 4, ip = 0;
 
-    Robot r = {.sm = (b3Handle)(uintptr_t)client, .body = body, .ground = ground, .need_feet = need_feet,
+    Robot r = {.sm = (b3Handle)(uintptr_t)client, .body = body, .ground = ground, .need_feet = need_feet || rec != NULL,
                .touch_tolerance = touch_tol, .feet_merged = feet_merged, .foot_offset = foot_offset};
     memcpy(r.joints, joints, sizeof joints);
     memcpy(r.dofs, dofs, sizeof dofs);
     memcpy(r.feet, feet, sizeof feet);
-    r.feet_x[0] = r.feet_x[1] = NAN;
+    for (int k = 0; k < 2; k++)
+        r.feet_pos[k][0] = r.feet_pos[k][1] = r.feet_pos[k][2] = NAN;
 
     /* Network.step's buffers: z = [inputs, 1, own hidden, (other leg's hidden)] per net, zh = [hidden, 1]. */
     double z[MAX_NETS][MAX_Z] = {{0}}, zh[MAX_NETS][MAX_H + 1] = {{0}}, act[MAX_NETS][MAX_H], out[6];
@@ -323,16 +374,16 @@ static PyObject *run(PyObject *self, PyObject *args)
     }
     double zc[MAX_NETS * MAX_Z], zhc[MAX_NETS * (MAX_H + 1)], actc[MAX_NETS * MAX_H];
 
-    int ok = 1, reason = COMPLETED, t = 0;
+    int ok = 1, callback_failed = 0, reason = COMPLETED, t = 0;
     double x0, yaw0, yaw, feet0[2], scaled[6], touch[2], targets[6], velocity[6];
-    const double *tgt;
-    PyThreadState *ts = PyEval_SaveThread(); /* the loop touches no Python object */
+    const double *tgt, *motor = motor0;
+    PyThreadState *ts = PyEval_SaveThread(); /* the loop touches no Python object, except to call on_step */
     ok = read_state(&r);
     x0 = r.pos[0];
     yaw0 = yaw_of(r.orn);
     yaw = yaw0;
-    feet0[0] = r.feet_x[0];
-    feet0[1] = r.feet_x[1];
+    feet0[0] = r.feet_pos[0][0];
+    feet0[1] = r.feet_pos[1][0];
     for (t = 0; ok && t < n_steps; t++) {
         if (t < n_initial) {
             tgt = initial;
@@ -341,6 +392,9 @@ static PyObject *run(PyObject *self, PyObject *args)
                 scaled[j] = r.angles[j] * sg[j];
                 scaled[j] += so[j];
             }
+            if (noise != NULL)
+                for (int j = 0; j < 6; j++)
+                    scaled[j] = scaled[j] + noise[(Py_ssize_t)(t - n_initial) * 6 + j];
             touch[0] = r.contact[0] ? 1.0 : -1.0;
             touch[1] = r.contact[1] ? 1.0 : -1.0;
             /* InputBuffer.fill */
@@ -361,7 +415,7 @@ static PyObject *run(PyObject *self, PyObject *args)
                     double wp = r.pos[0] - x0;
                     wp *= pos_scale;
                     for (int i = 0; i < 2; i++) {
-                        double fp = r.feet_x[i] - feet0[i];
+                        double fp = r.feet_pos[i][0] - feet0[i];
                         z[i][4] = wo;
                         z[i][5] = wp;
                         z[i][6] = fp * pos_scale;
@@ -390,6 +444,7 @@ static PyObject *run(PyObject *self, PyObject *args)
             }
             matmul(zhc, w_output, out, n_nets, h + 1, n_out);
             vtanh(out, out, 6);
+            motor = out;
             for (int j = 0; j < 6; j++) {
                 targets[j] = out[j] * mg[j];
                 targets[j] += mo[j];
@@ -407,6 +462,14 @@ static PyObject *run(PyObject *self, PyObject *args)
             api.set_max_force(cmd, r.dofs[j], tau);
         }
         api.submit(r.sm, cmd);
+        while (ip < n_push && push[4 * ip] < t)
+            ip++;
+        if (ip < n_push && push[4 * ip] == t) {
+            /* World.apply_push: at the waist's centre of mass, which has not moved since the last read */
+            cmd = api.force_init(r.sm);
+            api.force(cmd, r.body, -1, push + 4 * ip + 1, r.pos, world_frame);
+            api.submit(r.sm, cmd);
+        }
         if (api.status_type(api.submit(r.sm, api.step_init(r.sm))) != CMD_STEP_FORWARD_SIMULATION_COMPLETED) {
             ok = 0;
             break;
@@ -414,6 +477,36 @@ static PyObject *run(PyObject *self, PyObject *args)
         if (!(ok = read_state(&r)))
             break;
         yaw = yaw_of(r.orn);
+        if (on_step != Py_None) {
+            PyEval_RestoreThread(ts);
+            PyObject *res = PyObject_CallFunction(on_step, "i(ddd)(dddd)(dddddd)(dddddd)(OO)", t, r.pos[0], r.pos[1], r.pos[2],
+                                                  r.orn[0], r.orn[1], r.orn[2], r.orn[3], r.angles[0], r.angles[1],
+                                                  r.angles[2], r.angles[3], r.angles[4], r.angles[5], r.velocities[0],
+                                                  r.velocities[1], r.velocities[2], r.velocities[3], r.velocities[4],
+                                                  r.velocities[5], r.contact[0] ? Py_True : Py_False,
+                                                  r.contact[1] ? Py_True : Py_False);
+            callback_failed = res == NULL;
+            Py_XDECREF(res);
+            ts = PyEval_SaveThread();
+            if (callback_failed)
+                break;
+        }
+        if (rec != NULL) {
+            double *row = rec + (Py_ssize_t)t * width;
+            row[0] = (double)(t + 1) * dt;
+            memcpy(row + 1, r.pos, 3 * sizeof(double));
+            memcpy(row + 4, r.orn, 4 * sizeof(double));
+            row[8] = yaw;
+            memcpy(row + 9, r.angles, 6 * sizeof(double));
+            memcpy(row + 15, r.velocities, 6 * sizeof(double));
+            memcpy(row + 21, tgt, 6 * sizeof(double));
+            memcpy(row + 27, motor, 6 * sizeof(double));
+            row[33] = r.contact[0];
+            row[34] = r.contact[1];
+            memcpy(row + 35, r.feet_pos, 6 * sizeof(double));
+            for (int i = 0; i < n_nets; i++)
+                memcpy(row + RECORD_FIELDS + i * h, zh[i], h * sizeof(double));
+        }
 
         double px = r.pos[0], py = r.pos[1], pz = r.pos[2];
         if (!(isfinite(pz) && isfinite(px) && isfinite(py)) || fabs(pz) > 1e3 || fabs(px) > 1e4 || fabs(py) > 1e4) {
@@ -434,24 +527,28 @@ static PyObject *run(PyObject *self, PyObject *args)
         }
     }
     PyEval_RestoreThread(ts);
-    for (int i = 0; i < 7; i++)
-        PyBuffer_Release(views[i]);
+    for (int i = 0; i < N_BUF; i++)
+        if (views[i].obj != NULL)
+            PyBuffer_Release(&views[i]);
+    if (callback_failed)
+        return NULL;
     if (!ok) {
         PyErr_Format(PyExc_RuntimeError, "a PyBullet command failed at step %d", t);
         return NULL;
     }
     int steps_run = n_steps > 0 ? (t < n_steps ? t + 1 : n_steps) : 0;
-    return Py_BuildValue("iidd(dd)(dd)", steps_run, reason, x0, r.pos[0], feet0[0], feet0[1], r.feet_x[0], r.feet_x[1]);
+    return Py_BuildValue("iidd(dd)(dd)", steps_run, reason, x0, r.pos[0], feet0[0], feet0[1], r.feet_pos[0][0],
+                         r.feet_pos[1][0]);
 }
 
 static PyMethodDef methods[] = {
     {"bind", bind, METH_VARARGS, "bind(pybullet_library_path)"},
     {"num_joints", num_joints, METH_VARARGS, "num_joints(client_handle, body): b3GetNumJoints, to check a handle"},
-    {"run", run, METH_VARARGS, "One evaluation's step loop; see the comment above run() in _loop.c."},
+    {"run", run, METH_VARARGS, "One episode's step loop; see the comment above run() in _loop.c."},
     {NULL, NULL, 0, NULL},
 };
 
-static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_loop", "The evaluation's step loop, compiled.", -1, methods};
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_loop", "Every episode's step loop, compiled.", -1, methods};
 
 PyMODINIT_FUNC PyInit__loop(void)
 {

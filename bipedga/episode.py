@@ -15,7 +15,7 @@ import numpy as np
 from bipedga import controller as ctl
 from bipedga.body import JOINT_NAMES, build_urdf, joint_ranges, morphology_from_genes
 from bipedga.errors import BipedgaError
-from bipedga.sim import LOOP, World, process_world
+from bipedga.sim import WORLD_FRAME, BodyState, World, native_loop, process_world
 from bipedga.spec import Spec
 
 STOP_REASONS: tuple[str, ...] = ("completed", "fall", "twist", "airborne", "unstable")
@@ -58,7 +58,7 @@ _INPUT_LAYOUT = {ctl.Controller.decoupled: 0, ctl.Controller.coupled: 0, ctl.Con
 def _fitness(reason: int, measure: str, x0: float, x_end: float, feet0_x, feet_end_x) -> float:
     """The episode's fitness from where it started and ended: the forward distance of the point
     spec.episode.fitness names (waist, the feet's mean, the rear foot), 0 for an unstable
-    episode. Both loops end here."""
+    episode. The compiled loop and the tests' oracle (tests/loop_oracle.py) both end here."""
     if reason == UNSTABLE:
         return 0.0
     if measure == "waist":
@@ -86,10 +86,29 @@ def fall_height(spec: Spec) -> float:
     return spec.body.knee_height if spec.episode.fall_height is None else spec.episode.fall_height
 
 
+def _record_columns(hidden_size: int) -> dict[str, tuple[slice, tuple[int, ...]]]:
+    """Where each trajectory field lies in a row of the compiled loop's record array (_loop.c's
+    order: TRAJECTORY_FIELDS, then the hidden outputs)."""
+    cols, at = {}, 0
+    for name, shape in TRAJECTORY_FIELDS.items():
+        n = math.prod(shape)
+        cols[name] = (slice(at, at + n), shape)
+        at += n
+    cols["hidden"] = (slice(at, at + hidden_size), (hidden_size,))
+    return cols
+
+
 def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | None = None,
              world: World | None = None, disturbance: Disturbance | None = None,
              on_step=None) -> EpisodeResult:
-    """Simulate one genome; fitness is the forward distance (ul) along the initial heading of the point spec.episode.fitness names."""
+    """Simulate one genome; fitness is the forward distance (ul) along the initial heading of the point spec.episode.fitness names.
+
+    Every episode runs the compiled step loop (bipedga/_loop.c): evaluation, recording (`record`:
+    every TRAJECTORY_FIELDS entry and the hidden outputs), disturbances, and `on_step(world, t,
+    state)`, called after each step's read for videos and the GUI. Its Python reference is
+    tests/loop_oracle.py.
+    """
+    loop = native_loop()  # before any work: without the extension nothing can be evaluated
     arch = ctl.architecture(spec.controller)
     parts = ctl.split_genome(genome, spec.controller)
     morph = morphology_from_genes(parts.morphology, spec.body)
@@ -105,10 +124,8 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     world = world or process_world()
     slope = disturbance.slope if disturbance is not None else 0.0
     world.build(spec, build_urdf(spec.body, morph, tau, spec.physics.merge_fixed_links), visual_ground=on_step is not None, slope=slope)
-    noise_rng = np.random.default_rng(disturbance.seed) if disturbance is not None and disturbance.sensor_noise else None
-    pushes = disturbance.pushes if disturbance is not None else {}
 
-    # The sensor and motor maps are linear; precomputed so a step costs few small-array operations.
+    # The sensor and motor maps are linear; precomputed so a step costs few operations.
     lo, hi = ranges[:, 0], ranges[:, 1]
     sense_gain, sense_offset = 2.0 / (hi - lo), -1.0 - 2.0 * lo / (hi - lo)
     if spec.actuator.output_map == "range":
@@ -119,111 +136,39 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
         motor_offset = np.zeros(6)
     measure = ep.fitness
     feet_fitness = measure != "waist"
-    pos_scale = spec.network.position_input_scale
     tol = ep.touch_tolerance
 
-    # Evaluations that record nothing and see no disturbance, nearly all of evolution's, run the
-    # same loop compiled (bipedga/_loop.c) when it was built; the loop below is its reference.
-    client = world.native_client() if not record and disturbance is None and on_step is None and n_steps > 0 else None
-    if client is not None:
-        steps_run, reason, x0, x_end, feet0, feet_end = LOOP.run(
-            client, world.robot, world.ground, tuple(world.joints), tuple(world.dofs), tuple(world.feet),
-            _INPUT_LAYOUT[arch.controller], arch.n_nets, arch.n_inputs, arch.n_hidden, arch.cross,
-            net.w_hidden, net.w_output, initial_targets, sense_gain, sense_offset, motor_gain, motor_offset,
-            kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
-            arch.uses_global_sensors or feet_fitness, pos_scale, math.inf if tol is None else tol,
-            world.foot_offset is not None, world.foot_offset or 0.0)
-        return EpisodeResult(_fitness(reason, measure, x0, x_end, feet0, feet_end), steps_run, reason, None)
+    # Disturbances, in the forms the loop takes. Noise is drawn here, all at once, for every step the
+    # networks could drive: a Generator's normals come in the same stream whether drawn 6 at a time
+    # or as one array, so each step sees what per-step draws would give it (unused rows change nothing).
+    noise = pushes = None
+    if disturbance is not None:
+        if disturbance.sensor_noise:
+            rows = max(n_steps - ep.initial_command_steps, 0)
+            noise = np.random.default_rng(disturbance.seed).normal(0.0, disturbance.sensor_noise, (rows, 6))
+        kept = sorted((int(t), f) for t, f in disturbance.pushes.items()
+                      if 0 <= t < n_steps and t == int(t))  # the steps `t in pushes` finds
+        if kept:
+            pushes = np.array([(t, *map(float, f)) for t, f in kept], dtype=float)
+    cols = _record_columns(arch.hidden_size)
+    rec = np.zeros((n_steps, cols["hidden"][0].stop)) if record else None
+    callback = None
+    if on_step is not None:
+        def callback(t, position, orientation, angles, velocities, contact):
+            on_step(world, t, BodyState(np.array(angles), list(velocities), position, orientation, contact))
 
-    state = world.read(record)
-    x0 = state.position[0]
-    yaw0 = yaw_of(state.orientation)
-    need_feet = arch.uses_global_sensors or record
-    feet0 = world.foot_positions() if need_feet or feet_fitness else None
-    traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
-    hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
-
-    inputs = ctl.InputBuffer(arch, out=net.inputs)
-    touch = np.zeros(2)
-    # Kept buffers for the per-step maps (the same operations in the same order, no temporaries).
-    scaled_buf, target_buf, velocity_buf = np.zeros(6), np.zeros(6), np.zeros(6)
-    noisy = noise_rng is not None
-    global_sensing = arch.uses_global_sensors
-    n_initial = ep.initial_command_steps
-    airborne_from = ep.airborne_check_from
-
-    reason = COMPLETED
-    t = 0
-    dt = spec.physics.time_step
-    feet = feet0
-    motor = parts.initial
-    yaw = yaw0
-    for t in range(n_steps):
-        angles = state.angles
-        if t < n_initial:
-            targets = initial_targets
-        else:
-            scaled = np.multiply(angles, sense_gain, out=scaled_buf)
-            scaled += sense_offset
-            if noisy:
-                scaled = scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6)
-            touch[0] = 1.0 if state.contact[0] else -1.0
-            touch[1] = 1.0 if state.contact[1] else -1.0
-            if global_sensing:
-                wo = min(abs(yaw - yaw0), max_yaw)
-                x = inputs.fill(scaled, touch, wo, (state.position[0] - x0) * pos_scale, (feet[:, 0] - feet0[:, 0]) * pos_scale)
-            else:
-                x = inputs.fill(scaled, touch)
-            motor = net.step(x)
-            targets = np.multiply(motor, motor_gain, out=target_buf)
-            targets += motor_offset
-        velocity = np.subtract(targets, angles, out=velocity_buf)
-        velocity *= kp
-        world.drive(velocity.tolist(), tau)
-        if t in pushes:
-            world.apply_push(pushes[t])
-        world.step()
-        state = world.read(record)
-        yaw = yaw_of(state.orientation)
-        if need_feet:
-            feet = world.foot_positions()
-        if on_step is not None:
-            on_step(world, t, state)
-
-        if record:
-            traj["time"][t] = (t + 1) * dt
-            traj["waist_position"][t] = state.position
-            traj["waist_orientation"][t] = state.orientation
-            traj["yaw"][t] = yaw
-            traj["joint_angle"][t] = state.angles
-            traj["joint_velocity"][t] = state.velocities
-            traj["joint_target"][t] = targets
-            traj["motor_output"][t] = motor
-            traj["foot_contact"][t] = state.contact
-            traj["foot_position"][t] = feet
-            hidden_log[t] = net.hidden.reshape(-1)
-
-        px, py, z = state.position
-        if not (math.isfinite(z) and math.isfinite(px) and math.isfinite(py)) or abs(z) > 1e3 or abs(px) > 1e4 or abs(py) > 1e4:
-            reason = UNSTABLE
-            break
-        if z < min_z:
-            reason = FALL
-            break
-        if abs(yaw - yaw0) > max_yaw:
-            reason = TWIST
-            break
-        if t >= airborne_from and not (state.contact[0] or state.contact[1]):
-            reason = AIRBORNE
-            break
-
-    steps_run = t + 1 if n_steps > 0 else 0
-    feet_end = world.foot_positions()[:, 0] if feet_fitness and reason != UNSTABLE else None
-    fitness = _fitness(reason, measure, x0, state.position[0], None if feet0 is None else feet0[:, 0], feet_end)
+    steps_run, reason, x0, x_end, feet0, feet_end = loop.run(
+        world.native_client(), world.robot, world.ground, tuple(world.joints), tuple(world.dofs), tuple(world.feet),
+        _INPUT_LAYOUT[arch.controller], arch.n_nets, arch.n_inputs, arch.n_hidden, arch.cross,
+        net.w_hidden, net.w_output, initial_targets, np.ascontiguousarray(parts.initial), sense_gain, sense_offset,
+        motor_gain, motor_offset, kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
+        arch.uses_global_sensors or feet_fitness, spec.network.position_input_scale, math.inf if tol is None else tol,
+        world.foot_offset is not None, world.foot_offset or 0.0, spec.physics.time_step,
+        rec, noise, pushes, callback, WORLD_FRAME)
+    traj = None
     if record:
-        traj = {k: v[:steps_run] for k, v in traj.items()}
-        traj["hidden"] = hidden_log[:steps_run]
-    return EpisodeResult(fitness, steps_run, reason, traj)
+        traj = {name: rec[:steps_run, at].reshape((steps_run,) + shape) for name, (at, shape) in cols.items()}
+    return EpisodeResult(_fitness(reason, measure, x0, x_end, feet0, feet_end), steps_run, reason, traj)
 
 
 def evaluate_chunk(spec: Spec, genomes: np.ndarray) -> np.ndarray:

@@ -44,6 +44,7 @@ def _import_pybullet_quietly():
 pb = _import_pybullet_quietly()
 
 from bipedga.body import FOOT_LINKS, JOINT_NAMES, foot_drop, start_height  # noqa: E402 - after pybullet, imported quietly above
+from bipedga.errors import BipedgaError  # noqa: E402
 from bipedga.spec import Spec  # noqa: E402
 
 URDF_FILES_KEPT = 64  # bodies whose URDF file a world keeps
@@ -67,9 +68,7 @@ class BodyState:
 class World:
     """A headless PyBullet client that builds one biped on a plane per episode."""
 
-    def __init__(self, gui: bool = False, compiled_loop: bool = True) -> None:
-        """compiled_loop=False: episodes in this world always run the Python loop (the reference)."""
-        self.compiled_loop = compiled_loop
+    def __init__(self, gui: bool = False) -> None:
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
         if self.client < 0:
             raise RuntimeError("could not connect to PyBullet")
@@ -81,7 +80,7 @@ class World:
         self._decorated = False
         self._removed = 0  # bodies removed since the last reset
         self._forces = [0.0] * 6  # the torque ceilings last sent, reused while unchanged
-        self._native: int | None | bool = False  # C API handle, not looked up yet
+        self._native: int | None = None  # C API handle, not looked up yet
         self.touch_tolerance = math.inf  # set from the spec by build()
         # With merged fixed links the foot's centre is not the foot link's centre of mass: it lies
         # this far along the link's z axis from it (set by build(); None for a separate foot link).
@@ -181,6 +180,8 @@ class World:
         pb.performCollisionDetection(physicsClientId=c)
 
     # -- stepping -----------------------------------------------------------------
+    # Episodes step in the compiled loop (bipedga/_loop.c), which sends these same commands through
+    # PyBullet's C API; the methods below serve open-loop scripts, benchmarks and the tests' oracle.
     def drive(self, target_velocities: list[float], max_torque: float) -> None:
         """Eq. (1): each joint moves at its commanded velocity unless that needs more than max_torque."""
         if self._forces[0] != max_torque:
@@ -209,21 +210,27 @@ class World:
                 right = True
         return BodyState(np.array([s[0] for s in js]), [s[1] for s in js] if velocities else None, pos, orn, (left, right))
 
-    def native_client(self) -> int | None:
-        """This client's b3PhysicsClientHandle for the compiled step loop (`LOOP`), or None without one.
+    def native_client(self) -> int:
+        """This client's b3PhysicsClientHandle for the compiled step loop, or a BipedgaError naming PyBullet's version.
 
         The loop (bipedga/_loop.c) drives this very client through the C API that the pybullet
         module exports. pybullet keeps its handles in a static array, sPhysicsClients1, indexed by
         client id; its place is read from the module's own symbol table, and a handle is used only
-        if it sees this world's biped with its joints.
+        if it sees this world's biped with its joints. There is no slower fallback: a PyBullet
+        whose library no longer fits must fail every evaluation (and `make test`) at once.
         """
-        if self._native is False:
-            self._native = None
-            handles = _client_handles() if LOOP is not None and self.compiled_loop else None
+        if self._native is None:
+            loop = native_loop()
+            handles = _client_handles()
+            address = None
             if handles is not None and 0 <= self.client < handles[1] and self.robot >= 0:
                 address = ctypes.c_void_p.from_address(handles[0] + 8 * self.client).value
-                if address and LOOP.num_joints(address, self.robot) == pb.getNumJoints(self.robot, physicsClientId=self.client):
-                    self._native = address
+            if not address or loop.num_joints(address, self.robot) != pb.getNumJoints(self.robot, physicsClientId=self.client):
+                found = "no client handle array (sPhysicsClients1) in its symbol table" if handles is None else \
+                    f"client {self.client}'s handle does not see its biped"
+                raise BipedgaError(f"PyBullet {PYBULLET_VERSION} ({pb.__file__}): {found}, so bipedga's compiled "
+                                   f"step loop cannot drive it; install a PyBullet it was written for (3.2.x; 3.2.7 is tested)")
+            self._native = address
         return self._native
 
     def foot_positions(self) -> np.ndarray:
@@ -318,21 +325,42 @@ def elf_symbols(path: str, names: list[str]) -> dict[str, tuple[int, int]]:
 _HANDLES: tuple[int, int] | None | bool = False  # not looked up yet
 
 
+def _pybullet_version() -> str:
+    try:
+        from importlib.metadata import version
+
+        return version("pybullet")
+    except Exception:  # a source build without metadata: its C API's date stamp at least
+        return f"(API {pb.getAPIVersion()})"
+
+
 def _compiled_loop():
-    """bipedga._loop bound to pybullet and numpy, or None if it was not built or is switched off."""
-    if os.environ.get("BIPEDGA_PYTHON_LOOP"):
-        return None
+    """bipedga._loop bound to pybullet's C API, or the message saying why it is not."""
     try:
         from bipedga import _loop
-    except ImportError:
-        return None
-    _loop.bind(pb.__file__)
-    return _loop
+    except ImportError as exc:
+        return None, (f"bipedga's compiled step loop (bipedga/_loop.c) is not built ({exc}); "
+                      "rebuild it with a C compiler: make install (or pip install -e .)")
+    try:
+        _loop.bind(pb.__file__)
+    except RuntimeError as exc:
+        return None, f"PyBullet {PYBULLET_VERSION}: {exc}; bipedga's compiled step loop needs a PyBullet 3.2.x (3.2.7 is tested)"
+    return _loop, None
 
 
-#: The compiled step loop (bipedga/_loop.c), or None: then episodes run the Python loop only.
-#: BIPEDGA_PYTHON_LOOP=1 in the environment switches it off.
-LOOP = _compiled_loop()
+#: PyBullet's installed version, for the messages that name it.
+PYBULLET_VERSION = _pybullet_version()
+#: The compiled step loop (bipedga/_loop.c) that runs every episode, or None with LOOP_MISSING saying why.
+LOOP, LOOP_MISSING = _compiled_loop()
+#: pybullet.applyExternalForce's frame for a push given in world coordinates (World.apply_push).
+WORLD_FRAME = pb.WORLD_FRAME
+
+
+def native_loop():
+    """The compiled step loop, or a one-line BipedgaError naming the fix."""
+    if LOOP is None:
+        raise BipedgaError(LOOP_MISSING)
+    return LOOP
 
 
 def _client_handles() -> tuple[int, int] | None:

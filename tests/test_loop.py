@@ -1,9 +1,8 @@
-"""The compiled step loop (bipedga/_loop.c) against the Python loop it mirrors: the same results bit for bit."""
+"""The compiled step loop (bipedga/_loop.c), which runs every episode, against the Python oracle
+(tests/loop_oracle.py): the same results and the same recorded trajectories, bit for bit."""
 
 from __future__ import annotations
 
-import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -12,17 +11,19 @@ import numpy as np
 import pytest
 
 from bipedga import episode, sim
+from bipedga.errors import BipedgaError
 from bipedga.handmade import standing
-from bipedga.spec import parse_spec, spec_from_text
+from bipedga.spec import LEGACY_VALUES, parse_spec, spec_from_text
 from bipedga.store import read_champion
+from tests import loop_oracle
 
 REPO = Path(__file__).resolve().parent.parent
 CONTROLLERS = ["decoupled", "global_sensing", "monolithic", "both_sides", "coupled"]
 
 
 @pytest.fixture(scope="module")
-def python_world():
-    w = sim.World(compiled_loop=False)
+def oracle_world():
+    w = sim.World()
     yield w
     w.close()
 
@@ -31,21 +32,48 @@ def outcome(r: episode.EpisodeResult) -> tuple[float, int, int]:
     return (r.fitness, r.steps, r.stop_reason)
 
 
-def test_the_loop_is_built_where_a_compiler_is():
-    """The extension is optional at install; where gcc exists a missing build is a bug, not a fallback."""
-    if shutil.which("gcc") is None and shutil.which("cc") is None:
-        pytest.skip("no C compiler: bipedga runs the Python loop only")
-    assert sim.LOOP is not None, "bipedga._loop was not built (pip install -e . should compile bipedga/_loop.c)"
+def assert_same_recording(compiled: episode.EpisodeResult, reference: episode.EpisodeResult) -> None:
+    assert outcome(compiled) == outcome(reference)
+    assert set(compiled.trajectory) == set(episode.TRAJECTORY_FIELDS) | {"hidden"} == set(reference.trajectory)
+    for name, values in reference.trajectory.items():
+        got = compiled.trajectory[name]
+        assert got.shape == values.shape and got.dtype == values.dtype, name
+        assert np.array_equal(got, values), name  # no NaN in a trajectory: NaN != NaN would fail here too
+
+
+def test_the_loop_is_built_and_drives_this_pybullet():
+    """The extension is required (setup.py), and its fast path reaches this PyBullet's client."""
+    assert sim.LOOP is not None, sim.LOOP_MISSING
     world = sim.process_world()
     episode.evaluate(parse_spec({"name": "t", "episode": {"steps": 5}}), standing())
-    assert world.native_client() is not None
+    assert isinstance(world.native_client(), int)
 
 
 def test_pybullets_handles_are_found_in_its_symbol_table():
     syms = sim.elf_symbols(sim.pb.__file__, ["sPhysicsClients1", "b3ConnectPhysicsDirect", "no_such_symbol"])
     assert set(syms) == {"sPhysicsClients1", "b3ConnectPhysicsDirect"}
     assert syms["sPhysicsClients1"][1] % 8 == 0 and syms["sPhysicsClients1"][1] >= 8  # an array of pointers
-    assert sim.World(compiled_loop=False).native_client() is None
+
+
+def test_a_pybullet_that_breaks_the_fast_path_fails_loudly(monkeypatch, make_spec):
+    """No silent slow fallback: a PyBullet whose client handles cannot be found fails every evaluation, naming its version."""
+    monkeypatch.setattr(sim, "_client_handles", lambda: None)
+    world = sim.World()
+    try:
+        with pytest.raises(BipedgaError, match=f"PyBullet {sim.PYBULLET_VERSION}.*sPhysicsClients1"):
+            episode.evaluate(make_spec(episode={"steps": 5}), standing(), world=world)
+    finally:
+        world.close()
+
+
+def test_without_the_extension_evaluate_says_how_to_build_it():
+    code = ("import sys; sys.modules['bipedga._loop'] = None\n"  # as if it had never been compiled
+            "from bipedga import episode\nfrom bipedga.errors import BipedgaError\nfrom bipedga.handmade import standing\n"
+            "from bipedga.spec import Spec\n"
+            "try:\n    episode.evaluate(Spec(), standing())\nexcept BipedgaError as e:\n    print(e)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=REPO)
+    message = out.stdout.strip()
+    assert "\n" not in message and "not built" in message and "make install" in message
 
 
 #: The engine settings of today's defaults and of the runs stored before them (issue 14).
@@ -55,33 +83,103 @@ PHYSICS = {"defaults": {}, "previous": {"merge_fixed_links": False, "solver_iter
 @pytest.mark.parametrize("physics", list(PHYSICS))
 @pytest.mark.parametrize("controller", CONTROLLERS)
 @pytest.mark.parametrize("fitness", ["waist", "feet", "rear_foot", "rearmost"])
-def test_compiled_and_python_loops_agree(make_spec, random_genome, python_world, controller, fitness, physics):
+def test_compiled_loop_and_oracle_agree(make_spec, random_genome, oracle_world, controller, fitness, physics):
     """Random genomes (they fall, twist or run out of steps at every step count) and a stander, every
-    architecture, with merged legs (the foot's centre moved from the link's centre of mass) and separate ones."""
-    if sim.LOOP is None:
-        pytest.skip("bipedga._loop not built")
+    architecture, with merged legs (the foot's centre moved from the link's centre of mass) and separate
+    ones: the evaluation, and the recording field by field."""
     spec = make_spec(controller=controller, episode={"steps": 300, "fitness": fitness}, physics=PHYSICS[physics])
     genomes = [random_genome(controller, seed=s) for s in range(6)] + [standing(controller)]
     reasons = set()
     for g in genomes:
-        compiled = episode.evaluate(spec, g)
-        reference = episode.evaluate(spec, g, world=python_world)
-        assert outcome(compiled) == outcome(reference)
-        reasons.add(compiled.stop_reason)
+        reference = loop_oracle.evaluate(spec, g, record=True, world=oracle_world)
+        assert outcome(episode.evaluate(spec, g)) == outcome(reference)
+        assert_same_recording(episode.evaluate(spec, g, record=True), reference)
+        reasons.add(reference.stop_reason)
     assert len(reasons) >= 2  # the comparison saw more than one way for an episode to end
 
 
-def test_compiled_loop_on_an_unstable_episode(make_spec, python_world):
+@pytest.mark.parametrize("physics", list(PHYSICS))
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_compiled_loop_and_oracle_agree_under_disturbances(make_spec, random_genome, oracle_world, controller, physics):
+    """Pushes on the waist (one during the initial commands, one after), sensor noise drawn from the
+    disturbance's seed, and a slope, alone and together, recorded and not."""
+    spec = make_spec(controller=controller, episode={"steps": 250, "fitness": "rearmost"}, physics=PHYSICS[physics])
+    D = episode.Disturbance
+    disturbances = [D(pushes={5: (0.0, 900.0, 0.0), 40: (1500.0, 0.0, 0.0), 10**6: (1e9, 0.0, 0.0)}),
+                    D(sensor_noise=0.1, seed=3), D(slope=0.04),
+                    D(pushes={60: (-800.0, 400.0, 0.0)}, sensor_noise=0.05, slope=-0.03, seed=11)]
+    for d in disturbances:
+        for g in (standing(controller), random_genome(controller, seed=4)):
+            reference = loop_oracle.evaluate(spec, g, record=True, world=oracle_world, disturbance=d)
+            assert_same_recording(episode.evaluate(spec, g, record=True, disturbance=d), reference)
+            assert outcome(episode.evaluate(spec, g, disturbance=d)) == outcome(reference)
+    # The disturbances act: a push moves the stander, noise changes the networks' inputs.
+    quiet = episode.evaluate(spec, standing(controller), record=True)
+    pushed = episode.evaluate(spec, standing(controller), record=True, disturbance=disturbances[0])
+    assert not np.array_equal(quiet.trajectory["waist_position"][:pushed.steps], pushed.trajectory["waist_position"])
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_compiled_loop_and_oracle_agree_on_legacy_values(random_genome, oracle_world, controller):
+    """A stored run's spec (spec.LEGACY_VALUES: every contact point touches, the range output map,
+    separate leg links) at the previous 50 solver iterations, the paper's episode length."""
+    data = {"name": "legacy", "controller": controller, "episode": {"steps": 600}, "physics": {"solver_iterations": 50}}
+    for (section, key), value in LEGACY_VALUES.items():
+        data.setdefault(section, {})[key] = value
+    spec = parse_spec(data)
+    for g in (standing(controller), random_genome(controller, seed=7)):
+        reference = loop_oracle.evaluate(spec, g, record=True, world=oracle_world)
+        assert_same_recording(episode.evaluate(spec, g, record=True), reference)
+
+
+def test_on_step_sees_every_step_as_the_oracle_did(make_spec, random_genome, oracle_world):
+    """The video/GUI callback: called after every step with the world and the state just read, the
+    episode unchanged by it; an exception in it ends the episode and propagates."""
+    spec = make_spec(controller="global_sensing", episode={"steps": 120, "fitness": "feet"})
+    g = random_genome("global_sensing", seed=2)
+
+    def watcher(log):
+        def on_step(world, t, state):
+            assert world.robot >= 0
+            log.append((t, state.angles.copy(), list(state.velocities), state.position, state.orientation, state.contact))
+        return on_step
+
+    seen, expected = [], []
+    compiled = episode.evaluate(spec, g, record=True, on_step=watcher(seen))
+    reference = loop_oracle.evaluate(spec, g, record=True, world=oracle_world, on_step=watcher(expected))
+    assert_same_recording(compiled, reference)
+    assert len(seen) == compiled.steps and [s[0] for s in seen] == list(range(compiled.steps))
+    for a, b in zip(seen, expected):
+        assert a[0] == b[0] and np.array_equal(a[1], b[1]) and a[2:] == b[2:]
+        assert all(type(c) is bool for c in a[5])
+
+    def broken(world, t, state):
+        if t == 3:
+            raise KeyError("stop")
+    with pytest.raises(KeyError):
+        episode.evaluate(spec, g, on_step=broken)
+    assert outcome(episode.evaluate(spec, g)) == outcome(compiled)  # the world is fine afterwards
+
+
+def test_compiled_loop_on_an_unstable_episode(make_spec, oracle_world):
     """The unstable stop (the simulation blows up) and its zero fitness, found by tests/test_episode.py's search."""
     from tests.test_episode import LAUNCH, ZERO_G_VIOLENT
     spec = make_spec(**ZERO_G_VIOLENT)
-    compiled = episode.evaluate(spec, np.array(LAUNCH))
+    compiled = episode.evaluate(spec, np.array(LAUNCH), record=True)
     assert compiled.stop_name == "unstable" and compiled.fitness == 0.0
-    assert outcome(compiled) == outcome(episode.evaluate(spec, np.array(LAUNCH), world=python_world))
+    reference = loop_oracle.evaluate(spec, np.array(LAUNCH), record=True, world=oracle_world)
+    assert outcome(compiled) == outcome(reference)
+    for name, values in reference.trajectory.items():  # a blown-up state may hold NaN
+        assert np.array_equal(compiled.trajectory[name], values, equal_nan=True), name
+
+
+def test_zero_steps(make_spec):
+    r = episode.evaluate(make_spec(), standing(), record=True, steps=0)
+    assert (r.steps, r.fitness) == (0, 0.0) and all(len(v) == 0 for v in r.trajectory.values())
 
 
 def test_committed_champions_replay_through_the_compiled_loop():
-    """Every committed champion of results/ (evolved with the Python loop) gives its stored figures again."""
+    """Every committed champion of results/ gives its stored figures again."""
     files = sorted(REPO.glob("results/**/best.h5"))
     if not files:
         pytest.skip("no committed results")
@@ -90,10 +188,3 @@ def test_committed_champions_replay_through_the_compiled_loop():
         spec = spec_from_text(champ.spec_text, source=str(path))
         r = episode.evaluate(spec, champ.genome)
         assert outcome(r) == (champ.fitness, champ.steps, champ.stop_reason), path
-
-
-def test_switched_off_by_the_environment():
-    code = "from bipedga import sim; print(sim.LOOP is None)"
-    env = dict(os.environ, BIPEDGA_PYTHON_LOOP="1")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "True"

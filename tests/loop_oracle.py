@@ -1,0 +1,152 @@
+"""The reference step loop: episode.evaluate's loop as it was written in Python before issue 14.
+
+bipedga runs every episode through its compiled loop (bipedga/_loop.c). This is the same loop
+in Python, operation for operation, kept here only as the oracle tests/test_loop.py compares the
+compiled one against bit for bit (every trajectory field, disturbances included); a physics or
+sensing change made in _loop.c must be made here too, and the comparison says whether the two
+still agree. benchmarks/throughput.py times it as `python_loop`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bipedga import controller as ctl
+from bipedga.body import build_urdf, joint_ranges, morphology_from_genes
+from bipedga.episode import AIRBORNE, COMPLETED, FALL, TRAJECTORY_FIELDS, TWIST, UNSTABLE, Disturbance, EpisodeResult, _fitness, fall_height, yaw_of
+from bipedga.sim import World
+from bipedga.spec import Spec
+
+
+def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | None = None,
+             world: World | None = None, disturbance: Disturbance | None = None,
+             on_step=None) -> EpisodeResult:
+    """episode.evaluate, in Python; `world` defaults to a fresh one of its own (closed afterwards)."""
+    own = world is None
+    world = world or World()
+    try:
+        return _evaluate(spec, genome, record, steps, world, disturbance, on_step)
+    finally:
+        if own:
+            world.close()
+
+
+def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> EpisodeResult:
+    arch = ctl.architecture(spec.controller)
+    parts = ctl.split_genome(genome, spec.controller)
+    morph = morphology_from_genes(parts.morphology, spec.body)
+    ranges = joint_ranges(spec.body)
+    net = ctl.Network(arch, parts.weights * spec.network.weight_scale)
+    initial_targets = ctl.to_range(parts.initial, ranges)
+    n_steps = spec.episode.steps if steps is None else steps
+    ep = spec.episode
+    kp, tau = spec.actuator.kp, spec.actuator.max_torque
+    min_z, max_yaw = fall_height(spec), ep.max_yaw
+
+    slope = disturbance.slope if disturbance is not None else 0.0
+    world.build(spec, build_urdf(spec.body, morph, tau, spec.physics.merge_fixed_links), visual_ground=on_step is not None, slope=slope)
+    noise_rng = np.random.default_rng(disturbance.seed) if disturbance is not None and disturbance.sensor_noise else None
+    pushes = disturbance.pushes if disturbance is not None else {}
+
+    lo, hi = ranges[:, 0], ranges[:, 1]
+    sense_gain, sense_offset = 2.0 / (hi - lo), -1.0 - 2.0 * lo / (hi - lo)
+    if spec.actuator.output_map == "range":
+        motor_gain = 0.5 * (hi - lo)
+        motor_offset = lo + motor_gain
+    else:
+        motor_gain = np.maximum(np.abs(lo), np.abs(hi))
+        motor_offset = np.zeros(6)
+    measure = ep.fitness
+    feet_fitness = measure != "waist"
+    pos_scale = spec.network.position_input_scale
+
+    state = world.read(record)
+    x0 = state.position[0]
+    yaw0 = yaw_of(state.orientation)
+    need_feet = arch.uses_global_sensors or record
+    feet0 = world.foot_positions() if need_feet or feet_fitness else None
+    traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
+    hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
+
+    inputs = ctl.InputBuffer(arch, out=net.inputs)
+    touch = np.zeros(2)
+    scaled_buf, target_buf, velocity_buf = np.zeros(6), np.zeros(6), np.zeros(6)
+    noisy = noise_rng is not None
+    global_sensing = arch.uses_global_sensors
+    n_initial = ep.initial_command_steps
+    airborne_from = ep.airborne_check_from
+
+    reason = COMPLETED
+    t = 0
+    dt = spec.physics.time_step
+    feet = feet0
+    motor = parts.initial
+    yaw = yaw0
+    for t in range(n_steps):
+        angles = state.angles
+        if t < n_initial:
+            targets = initial_targets
+        else:
+            scaled = np.multiply(angles, sense_gain, out=scaled_buf)
+            scaled += sense_offset
+            if noisy:
+                scaled = scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6)
+            touch[0] = 1.0 if state.contact[0] else -1.0
+            touch[1] = 1.0 if state.contact[1] else -1.0
+            if global_sensing:
+                wo = min(abs(yaw - yaw0), max_yaw)
+                x = inputs.fill(scaled, touch, wo, (state.position[0] - x0) * pos_scale, (feet[:, 0] - feet0[:, 0]) * pos_scale)
+            else:
+                x = inputs.fill(scaled, touch)
+            motor = net.step(x)
+            targets = np.multiply(motor, motor_gain, out=target_buf)
+            targets += motor_offset
+        velocity = np.subtract(targets, angles, out=velocity_buf)
+        velocity *= kp
+        world.drive(velocity.tolist(), tau)
+        if t in pushes:
+            world.apply_push(pushes[t])
+        world.step()
+        state = world.read(record)
+        yaw = yaw_of(state.orientation)
+        if need_feet:
+            feet = world.foot_positions()
+        if on_step is not None:
+            on_step(world, t, state)
+
+        if record:
+            traj["time"][t] = (t + 1) * dt
+            traj["waist_position"][t] = state.position
+            traj["waist_orientation"][t] = state.orientation
+            traj["yaw"][t] = yaw
+            traj["joint_angle"][t] = state.angles
+            traj["joint_velocity"][t] = state.velocities
+            traj["joint_target"][t] = targets
+            traj["motor_output"][t] = motor
+            traj["foot_contact"][t] = state.contact
+            traj["foot_position"][t] = feet
+            hidden_log[t] = net.hidden.reshape(-1)
+
+        px, py, z = state.position
+        if not (math.isfinite(z) and math.isfinite(px) and math.isfinite(py)) or abs(z) > 1e3 or abs(px) > 1e4 or abs(py) > 1e4:
+            reason = UNSTABLE
+            break
+        if z < min_z:
+            reason = FALL
+            break
+        if abs(yaw - yaw0) > max_yaw:
+            reason = TWIST
+            break
+        if t >= airborne_from and not (state.contact[0] or state.contact[1]):
+            reason = AIRBORNE
+            break
+
+    steps_run = t + 1 if n_steps > 0 else 0
+    feet_end = world.foot_positions()[:, 0] if feet_fitness and reason != UNSTABLE else None
+    fitness = _fitness(reason, measure, x0, state.position[0], None if feet0 is None else feet0[:, 0], feet_end)
+    if record:
+        traj = {k: v[:steps_run] for k, v in traj.items()}
+        traj["hidden"] = hidden_log[:steps_run]
+    return EpisodeResult(fitness, steps_run, reason, traj)
