@@ -102,9 +102,10 @@ def replay_us_per_step(world: World, spec: Spec, urdf: str, commands: list[list[
     return (_clock() - t0) / len(commands) * 1e6
 
 
-def timing(names: list[str], rounds: int) -> dict[str, float]:
+def timing(names: list[str], rounds: int, specs: dict[str, Spec] | None = None) -> dict[str, float]:
+    """us per step of each setting (SETTINGS names, or the given specs), median of alternating rounds."""
     world = World()
-    specs = {n: spec_for(n) for n in names}
+    specs = specs or {n: spec_for(n) for n in names}
     genomes = throughput.bench_genomes(Spec())[:-1]  # the evolved full-episode genomes (not the stander)
     logs = {n: logged_commands(specs[n], genomes) for n in names}
     per_round: dict[str, list[float]] = {n: [] for n in names}

@@ -23,11 +23,11 @@ import numpy as np
 from bipedga import episode
 from bipedga.body import build_urdf, morphology_from_genes
 from bipedga.controller import split_genome
-from bipedga.evolve import evolve, prepare_run_dir
+from bipedga.evolve import evaluate_population, evolve, prepare_run_dir
 from bipedga.executor import DaskExecutor, LocalExecutor
 from bipedga.handmade import standing
 from bipedga.sim import World
-from bipedga.spec import Spec, parse_spec
+from bipedga.spec import Spec, parse_spec, spec_from_text
 
 HERE = Path(__file__).resolve().parent
 FULL_EPISODE = HERE / "full_episode_genomes.json"  # evolved champions (results/) that run all 2000 steps
@@ -156,11 +156,95 @@ def _rss_worker(spec: Spec, genome: np.ndarray, marks: list[int]) -> list[float]
     return out
 
 
+#: The paper's table: conditions x replicates, each a run of population x generations (issue 14).
+PAPER_TABLE = {"conditions": 2, "replicates": 6, "population": 200, "generations": 300}
+
+
+def physics_vs_previous_defaults(rounds: int) -> tuple[float, float]:
+    """Bare physics, us per step, of today's engine defaults and of the previous ones (every run
+    stored before issue 14), measured as benchmarks/physics_settings.py does: the same open-loop
+    gaits and logged evaluations of the same genomes on both, the settings alternating within each
+    round, this thread's CPU time, the median over rounds. Returns (new, previous)."""
+    settings = _load(HERE / "physics_settings.py", "physics_settings")
+    specs = {"previous": Spec().with_overrides(physics=settings.SETTINGS["previous"]), "defaults": Spec()}
+    us = settings.timing(list(specs), rounds, specs)
+    return us["defaults"], us["previous"]
+
+
+def _new_genomes(previous: np.ndarray, genomes: np.ndarray) -> np.ndarray:
+    """Indices of the genomes an evolution simulates: not in the previous generation, first copy only
+    (evolve.submit_population evaluates nothing it already knows)."""
+    seen = {g.tobytes() for g in previous}
+    out = []
+    for i, g in enumerate(genomes):
+        if g.tobytes() not in seen:
+            seen.add(g.tobytes())
+            out.append(i)
+    return np.array(out, dtype=int)
+
+
+def paper_table_hours(spec: Spec, executor, genomes: list[np.ndarray], run_dir: Path | None) -> dict:
+    """An estimate of the paper's table on this machine (PAPER_TABLE, 2 workers):
+
+        hours = conditions x replicates x generations x population x share x mean steps / steps per s / 3600
+
+    share: the fraction of a converged generation actually simulated (kept genomes and exact copies
+    are not); mean steps: those genomes' episode lengths; steps per s: the 2-worker evaluation rate
+    (world building, hand-offs and all) measured here on such genomes. GA and file writing are left
+    out (under 1 % of a generation of long episodes), and generation 0, short episodes of random
+    genomes, is counted as converged, so the estimate errs high.
+    From `run_dir`'s last quarter of generations when given (a converged run); otherwise from a
+    short run: one GA generation bred from the champion of full_episode_genomes.json and 199 of
+    its mutants, which stands in for a converged population (the output says which).
+    """
+    ga = spec.ga.model_copy(update={"population": PAPER_TABLE["population"]})
+    if run_dir is not None:
+        from bipedga import store
+        from bipedga.replay import find_replicates
+
+        shares, steps, sample = [], [], []
+        for rep in find_replicates(run_dir):
+            ev = store.read_evolution(rep / "evolution.h5")
+            for g in range(max(1, ev.generations * 3 // 4), ev.generations):
+                new = _new_genomes(ev.genomes[g - 1], ev.genomes[g])
+                shares.append(len(new) / ev.genomes.shape[1])
+                steps.extend(ev.steps[g, new].tolist())
+            last = ev.generations - 1
+            sample.extend(ev.genomes[last, _new_genomes(ev.genomes[last - 1], ev.genomes[last])])
+        spec = spec_from_text(store.read_champion(find_replicates(run_dir)[0] / "best.h5", with_trajectory=False).spec_text)
+        share, mean_steps = float(np.mean(shares)), float(np.mean(steps))
+        timed = np.array(sample[:PAPER_TABLE["population"]])
+        source = f"converged run {run_dir}: last quarter of its generations"
+    else:
+        from bipedga import ga as gam
+
+        rng = np.random.default_rng(14)
+        champion = genomes[0]
+        start = np.concatenate([champion[None], gam.mutate(rng, np.tile(champion, (ga.population - 1, 1)), ga)])
+        fitness = evaluate_population(spec, start, executor)[:, 0]
+        off = gam.next_generation(rng, start, fitness, ga)
+        new = _new_genomes(start, off.genomes)
+        share, timed, mean_steps = len(new) / ga.population, off.genomes[new], None
+        source = ("short run (no converged run given, --run DIR): one generation bred from a full-episode "
+                  "champion and 199 of its mutants, standing in for a converged population")
+    t0 = time.perf_counter()
+    results = evaluate_population(spec, timed, executor)
+    wall = time.perf_counter() - t0
+    steps_per_s = float(results[:, 1].sum() / wall)
+    if mean_steps is None:
+        mean_steps = float(results[:, 1].mean())
+    t = PAPER_TABLE
+    hours = t["conditions"] * t["replicates"] * t["generations"] * t["population"] * share * mean_steps / steps_per_s / 3600
+    return {"paper_table_hours": hours, "paper_table_share_simulated": share, "paper_table_mean_steps": mean_steps,
+            "paper_table_steps_per_s_2_workers": steps_per_s, "paper_table_source": source}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (a smoke test of the benchmark)")
     ap.add_argument("--no-dask", action="store_true", help="skip the Dask measurement")
+    ap.add_argument("--run", type=Path, help="a converged run directory (replicate-NN/evolution.h5) for paper_table_hours")
     args = ap.parse_args()
     q = args.quick
 
@@ -198,8 +282,10 @@ def main() -> None:
                 ex.close()
             else:
                 rounds[key].append(evolve_evals_per_s(specs[key], executors[key]))
+    table = paper_table_hours(spec, executors[2], genomes, args.run)
     for ex in executors.values():
         ex.close()
+    physics_new, physics_old = physics_vs_previous_defaults(3 if q else 9)
     rates = {key: float(np.median(r)) for key, r in rounds.items()}
     dask_rate = rates.get("dask")
 
@@ -230,6 +316,10 @@ def main() -> None:
         "python_loop_steps_per_s": loops["python_loop"],
         "python_loop_vs_physics": loops["python_loop"] / physics,
         "compiled_loop": True,  # every episode runs the compiled loop (kept for old readers of this output)
+        "physics_us_per_step": physics_new,
+        "physics_previous_defaults_us_per_step": physics_old,
+        "physics_vs_previous_defaults": physics_new / physics_old,
+        **table,
         "genomes": len(genomes),
         "cpus": os.cpu_count(),
         "quick": q,
@@ -248,9 +338,15 @@ def main() -> None:
              f"Dask/local {result['dask_vs_local']:.3f} (target >= 0.85)" if dask_rate else "not measured"),
             ("setup ms per evaluation", setup * 1e3, f"setup fraction {result['setup_fraction']:.3%} of a 2000-step evaluation (target <= 2%)"),
             (f"worker peak RSS MB after {marks[0]} evals", rss[0], ""),
-            (f"worker peak RSS MB after {marks[1]} evals", rss[1], f"growth {result['rss_growth_mb']:.1f} MB (target < 50)")]
+            (f"worker peak RSS MB after {marks[1]} evals", rss[1], f"growth {result['rss_growth_mb']:.1f} MB (target < 50)"),
+            ("bare physics us/step, new defaults (CPU)", physics_new,
+             f"vs previous defaults {result['physics_vs_previous_defaults']:.3f} (target <= 0.6)"),
+            ("paper table, hours on 2 workers", table["paper_table_hours"],
+             f"share simulated {table['paper_table_share_simulated']:.2f}, mean {table['paper_table_mean_steps']:.0f} steps, "
+             f"{table['paper_table_steps_per_s_2_workers']:.0f} steps/s (goal <= 1.5 h)")]
     for name, value, note in rows:
         print(f"{name:42s} {value:12.1f}   {note}")
+    print(f"paper table from: {table['paper_table_source']}")
 
 
 if __name__ == "__main__":
