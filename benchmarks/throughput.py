@@ -9,6 +9,7 @@ on a busy machine; the absolute rates do not travel between machines.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
 import resource
@@ -22,11 +23,11 @@ import numpy as np
 from bipedga import episode
 from bipedga.body import build_urdf, morphology_from_genes
 from bipedga.controller import split_genome
-from bipedga.evolve import evolve, prepare_run_dir
+from bipedga.evolve import evaluate_population, evolve, prepare_run_dir
 from bipedga.executor import DaskExecutor, LocalExecutor
 from bipedga.handmade import standing
 from bipedga.sim import World
-from bipedga.spec import Spec, parse_spec
+from bipedga.spec import Spec, parse_spec, spec_from_text
 
 HERE = Path(__file__).resolve().parent
 FULL_EPISODE = HERE / "full_episode_genomes.json"  # evolved champions (results/) that run all 2000 steps
@@ -40,46 +41,64 @@ def bench_genomes(spec: Spec) -> list[np.ndarray]:
     return genomes + [standing(spec.controller)]
 
 
-class _CommandLog(World):
-    """A world that remembers the motor commands an evaluation sends (its episodes run the Python loop)."""
+def _load(path: Path, name: str):
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
-    def __init__(self) -> None:
-        super().__init__(compiled_loop=False)
-        self.commands: list[list[float]] | None = None  # logging only while a list is set
 
-    def drive(self, target_velocities: list[float], max_torque: float) -> None:
-        if self.commands is not None:
-            self.commands.append(target_velocities)
-        super().drive(target_velocities, max_torque)
+#: The Python reference of the compiled step loop (tests/loop_oracle.py), timed as "python_loop".
+loop_oracle = _load(HERE.parent / "tests" / "loop_oracle.py", "loop_oracle")
+
+
+def logged_commands(spec: Spec, genomes: list[np.ndarray], world: World) -> list[tuple[np.ndarray, str, list[list[float]]]]:
+    """(genome, URDF, motor commands) of each genome's evaluation, from its recording.
+
+    The command of step t is kp (target_t - angle before step t), computed with the loop's
+    operations (tests/loop_oracle.py: np.subtract, then *= kp) from the recorded targets and
+    angles, so it is the very command the loop sent; the replays below check this (they must
+    retrace the evaluation to its last bit).
+    """
+    tau, kp = spec.actuator.max_torque, spec.actuator.kp
+    out = []
+    for genome in genomes:
+        parts = split_genome(genome, spec.controller)
+        urdf = build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau, spec.physics.merge_fixed_links)
+        world.build(spec, urdf)
+        before = world.read(False).angles  # the start pose, as the loop's first reading sees it
+        tr = episode.evaluate(spec, genome, record=True, world=world).trajectory
+        before = np.concatenate([before[None], tr["joint_angle"][:-1]])
+        commands = []
+        for target, angles in zip(tr["joint_target"], before):
+            v = np.subtract(target, angles)
+            v *= kp
+            commands.append(v.tolist())
+        out.append((genome, urdf, commands))
+    return out
 
 
 def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> dict[str, float]:
     """The limit and the full evaluation, timed alternately on the same genomes.
 
-    The limit: each genome's evaluation is run once to log its motor commands; the body is then
-    rebuilt and the log replayed open loop, one motor command and one stepSimulation per step,
-    with no sensors, networks or stop checks. The simulation is deterministic, so the body goes
-    through exactly the evaluation's states and contacts, and the difference to the full
-    evaluation (world building included) is what bipedga adds.
+    The limit: each genome's evaluation is recorded and its motor commands worked out
+    (logged_commands); the body is then rebuilt and the log replayed open loop, one motor
+    command and one stepSimulation per step, with no sensors, networks or stop checks. The
+    simulation is deterministic, so the body goes through exactly the evaluation's states and
+    contacts, and the difference to the full evaluation (world building included) is what
+    bipedga adds.
     Returns the median steps/s of the limit ("physics"), of full evaluations with the compiled loop
-    ("episode", what evolution runs) and with the Python loop ("python_loop", its reference), of
-    the replay with World.read after every step ("floor", the floor of any Python loop), and the
+    ("episode", what every episode runs) and with its Python oracle ("python_loop", tests/loop_oracle.py),
+    of the replay with World.read after every step ("floor", the floor of any Python loop), and the
     setup (world building) time per evaluation ("setup", s).
     """
-    log = _CommandLog()  # its episodes run the Python loop, which is where commands can be logged
     world = World()
     tau = spec.actuator.max_torque
-    logs = []
-    for genome in genomes:
-        log.commands = []
-        episode.evaluate(spec, genome, world=log)
-        parts = split_genome(genome, spec.controller)
-        logs.append((genome, build_urdf(spec.body, morphology_from_genes(parts.morphology, spec.body), tau,
-                                        spec.physics.merge_fixed_links), log.commands))
-    log.commands = None
+    logs = logged_commands(spec, genomes, world)
     # Per replay/evaluation rates; each figure is their median, which a moment of noise on a
     # shared machine (one slow segment of a tenth of a second) does not move.
     rates: dict[str, list[float]] = {key: [] for key in ("physics", "floor", "episode", "python_loop")}
+    evaluators = {"episode": episode.evaluate, "python_loop": loop_oracle.evaluate}
     for _ in range(repeats):
         for genome, urdf, commands in logs:
             world.build(spec, urdf)
@@ -99,9 +118,9 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
                 world.step()
                 world.read(False)
             rates["floor"].append(len(commands) / (time.perf_counter() - t0))
-            for key, w in (("episode", world), ("python_loop", log)):
+            for key, evaluate in evaluators.items():
                 t0 = time.perf_counter()
-                r = episode.evaluate(spec, genome, world=w)
+                r = evaluate(spec, genome, world=world)
                 rates[key].append(r.steps / (time.perf_counter() - t0))
                 if r.steps != len(commands) or replayed != r.fitness:
                     raise RuntimeError(f"the replay did not retrace the evaluation ({key}): {len(commands)} steps to "
@@ -111,10 +130,8 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     for i in range(n_setup):
         world.build(spec, logs[i % len(logs)][1])
     setup = (time.perf_counter() - t0) / n_setup
-    compiled = world.native_client() is not None
     world.close()
-    log.close()
-    return {key: float(np.median(r)) for key, r in rates.items()} | {"setup": setup, "compiled": compiled}
+    return {key: float(np.median(r)) for key, r in rates.items()} | {"setup": setup}
 
 
 def evolve_evals_per_s(spec: Spec, executor) -> float:
@@ -139,11 +156,95 @@ def _rss_worker(spec: Spec, genome: np.ndarray, marks: list[int]) -> list[float]
     return out
 
 
+#: The paper's table: conditions x replicates, each a run of population x generations (issue 14).
+PAPER_TABLE = {"conditions": 2, "replicates": 6, "population": 200, "generations": 300}
+
+
+def physics_vs_previous_defaults(rounds: int) -> tuple[float, float]:
+    """Bare physics, us per step, of today's engine defaults and of the previous ones (every run
+    stored before issue 14), measured as benchmarks/physics_settings.py does: the same open-loop
+    gaits and logged evaluations of the same genomes on both, the settings alternating within each
+    round, this thread's CPU time, the median over rounds. Returns (new, previous)."""
+    settings = _load(HERE / "physics_settings.py", "physics_settings")
+    specs = {"previous": Spec().with_overrides(physics=settings.SETTINGS["previous"]), "defaults": Spec()}
+    us = settings.timing(list(specs), rounds, specs)
+    return us["defaults"], us["previous"]
+
+
+def _new_genomes(previous: np.ndarray, genomes: np.ndarray) -> np.ndarray:
+    """Indices of the genomes an evolution simulates: not in the previous generation, first copy only
+    (evolve.submit_population evaluates nothing it already knows)."""
+    seen = {g.tobytes() for g in previous}
+    out = []
+    for i, g in enumerate(genomes):
+        if g.tobytes() not in seen:
+            seen.add(g.tobytes())
+            out.append(i)
+    return np.array(out, dtype=int)
+
+
+def paper_table_hours(spec: Spec, executor, genomes: list[np.ndarray], run_dir: Path | None) -> dict:
+    """An estimate of the paper's table on this machine (PAPER_TABLE, 2 workers):
+
+        hours = conditions x replicates x generations x population x share x mean steps / steps per s / 3600
+
+    share: the fraction of a converged generation actually simulated (kept genomes and exact copies
+    are not); mean steps: those genomes' episode lengths; steps per s: the 2-worker evaluation rate
+    (world building, hand-offs and all) measured here on such genomes. GA and file writing are left
+    out (under 1 % of a generation of long episodes), and generation 0, short episodes of random
+    genomes, is counted as converged, so the estimate errs high.
+    From `run_dir`'s last quarter of generations when given (a converged run); otherwise from a
+    short run: one GA generation bred from the champion of full_episode_genomes.json and 199 of
+    its mutants, which stands in for a converged population (the output says which).
+    """
+    ga = spec.ga.model_copy(update={"population": PAPER_TABLE["population"]})
+    if run_dir is not None:
+        from bipedga import store
+        from bipedga.replay import find_replicates
+
+        shares, steps, sample = [], [], []
+        for rep in find_replicates(run_dir):
+            ev = store.read_evolution(rep / "evolution.h5")
+            for g in range(max(1, ev.generations * 3 // 4), ev.generations):
+                new = _new_genomes(ev.genomes[g - 1], ev.genomes[g])
+                shares.append(len(new) / ev.genomes.shape[1])
+                steps.extend(ev.steps[g, new].tolist())
+            last = ev.generations - 1
+            sample.extend(ev.genomes[last, _new_genomes(ev.genomes[last - 1], ev.genomes[last])])
+        spec = spec_from_text(store.read_champion(find_replicates(run_dir)[0] / "best.h5", with_trajectory=False).spec_text)
+        share, mean_steps = float(np.mean(shares)), float(np.mean(steps))
+        timed = np.array(sample[:PAPER_TABLE["population"]])
+        source = f"converged run {run_dir}: last quarter of its generations"
+    else:
+        from bipedga import ga as gam
+
+        rng = np.random.default_rng(14)
+        champion = genomes[0]
+        start = np.concatenate([champion[None], gam.mutate(rng, np.tile(champion, (ga.population - 1, 1)), ga)])
+        fitness = evaluate_population(spec, start, executor)[:, 0]
+        off = gam.next_generation(rng, start, fitness, ga)
+        new = _new_genomes(start, off.genomes)
+        share, timed, mean_steps = len(new) / ga.population, off.genomes[new], None
+        source = ("short run (no converged run given, --run DIR): one generation bred from a full-episode "
+                  "champion and 199 of its mutants, standing in for a converged population")
+    t0 = time.perf_counter()
+    results = evaluate_population(spec, timed, executor)
+    wall = time.perf_counter() - t0
+    steps_per_s = float(results[:, 1].sum() / wall)
+    if mean_steps is None:
+        mean_steps = float(results[:, 1].mean())
+    t = PAPER_TABLE
+    hours = t["conditions"] * t["replicates"] * t["generations"] * t["population"] * share * mean_steps / steps_per_s / 3600
+    return {"paper_table_hours": hours, "paper_table_share_simulated": share, "paper_table_mean_steps": mean_steps,
+            "paper_table_steps_per_s_2_workers": steps_per_s, "paper_table_source": source}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (a smoke test of the benchmark)")
     ap.add_argument("--no-dask", action="store_true", help="skip the Dask measurement")
+    ap.add_argument("--run", type=Path, help="a converged run directory (replicate-NN/evolution.h5) for paper_table_hours")
     args = ap.parse_args()
     q = args.quick
 
@@ -181,8 +282,10 @@ def main() -> None:
                 ex.close()
             else:
                 rounds[key].append(evolve_evals_per_s(specs[key], executors[key]))
+    table = paper_table_hours(spec, executors[2], genomes, args.run)
     for ex in executors.values():
         ex.close()
+    physics_new, physics_old = physics_vs_previous_defaults(3 if q else 9)
     rates = {key: float(np.median(r)) for key, r in rounds.items()}
     dask_rate = rates.get("dask")
 
@@ -212,7 +315,11 @@ def main() -> None:
         "read_floor_vs_physics": floor / physics,
         "python_loop_steps_per_s": loops["python_loop"],
         "python_loop_vs_physics": loops["python_loop"] / physics,
-        "compiled_loop": loops["compiled"],
+        "compiled_loop": True,  # every episode runs the compiled loop (kept for old readers of this output)
+        "physics_us_per_step": physics_new,
+        "physics_previous_defaults_us_per_step": physics_old,
+        "physics_vs_previous_defaults": physics_new / physics_old,
+        **table,
         "genomes": len(genomes),
         "cpus": os.cpu_count(),
         "quick": q,
@@ -222,8 +329,8 @@ def main() -> None:
         return
     rows = [("physics steps/s (stepSimulation, logged commands)", physics, ""),
             ("physics + state read per step (the floor)", floor, f"floor/physics {result['read_floor_vs_physics']:.3f}"),
-            ("episode steps/s, Python loop (the reference)", loops["python_loop"], f"python/physics {result['python_loop_vs_physics']:.3f}"),
-            ("episode steps/s (full evaluation)" + ("" if loops["compiled"] else ", NOT COMPILED"), ep_rate,
+            ("episode steps/s, Python oracle (tests/)", loops["python_loop"], f"python/physics {result['python_loop_vs_physics']:.3f}"),
+            ("episode steps/s (full evaluation)", ep_rate,
              f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
             ("evolve evals/s, 1 worker", rates[1], ""),
             ("evolve evals/s, 2 workers", rates[2], f"speed-up {result['speedup_2_workers']:.2f}x (target >= 1.85)"),
@@ -231,9 +338,15 @@ def main() -> None:
              f"Dask/local {result['dask_vs_local']:.3f} (target >= 0.85)" if dask_rate else "not measured"),
             ("setup ms per evaluation", setup * 1e3, f"setup fraction {result['setup_fraction']:.3%} of a 2000-step evaluation (target <= 2%)"),
             (f"worker peak RSS MB after {marks[0]} evals", rss[0], ""),
-            (f"worker peak RSS MB after {marks[1]} evals", rss[1], f"growth {result['rss_growth_mb']:.1f} MB (target < 50)")]
+            (f"worker peak RSS MB after {marks[1]} evals", rss[1], f"growth {result['rss_growth_mb']:.1f} MB (target < 50)"),
+            ("bare physics us/step, new defaults (CPU)", physics_new,
+             f"vs previous defaults {result['physics_vs_previous_defaults']:.3f} (target <= 0.6)"),
+            ("paper table, hours on 2 workers", table["paper_table_hours"],
+             f"share simulated {table['paper_table_share_simulated']:.2f}, mean {table['paper_table_mean_steps']:.0f} steps, "
+             f"{table['paper_table_steps_per_s_2_workers']:.0f} steps/s (goal <= 1.5 h)")]
     for name, value, note in rows:
         print(f"{name:42s} {value:12.1f}   {note}")
+    print(f"paper table from: {table['paper_table_source']}")
 
 
 if __name__ == "__main__":
