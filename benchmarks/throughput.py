@@ -118,9 +118,12 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
                 world.step()
                 world.read(False)
             rates["floor"].append(len(commands) / (time.perf_counter() - t0))
+            # The replay's check reads the waist, so the evaluations score the waist too (the same
+            # episode and cost whatever point the spec's fitness reads).
+            waist = spec.with_overrides(episode={"fitness": "waist"})
             for key, evaluate in evaluators.items():
                 t0 = time.perf_counter()
-                r = evaluate(spec, genome, world=world)
+                r = evaluate(waist, genome, world=world)
                 rates[key].append(r.steps / (time.perf_counter() - t0))
                 if r.steps != len(commands) or replayed != r.fitness:
                     raise RuntimeError(f"the replay did not retrace the evaluation ({key}): {len(commands)} steps to "

@@ -96,14 +96,14 @@ class EpisodeSpec(_Section):
     max_yaw: float = Field(0.9, gt=0, description="[P] Stop when the waist turns more than this from its initial heading, rad (a twist).")
     fall_height: float | None = Field(None, description="[P] Stop when the waist's centre of mass falls below this height, ul; default (null) is the initial knee height.")
     airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop).")
-    fitness: Literal["waist", "feet", "rear_foot", "rearmost"] = Field("waist", description="[P] Which point's forward travel along the initial heading (ul), at the end of the evaluation, is 'the distance the biped travelled': 'waist', the waist's centre of mass (a forward fall pays about 3 ul); 'feet', the mean of the two feet's centres (where the biped stands; a forward fall barely moves it, but a backward fall that kicks the feet forward pays); 'rear_foot', the foot further back; or 'rearmost', the least of the waist's and both feet's travel (how far the whole biped got: no fall, forward or backward, pays).")
+    fitness: Literal["waist", "feet", "rear_foot", "rearmost"] = Field("rearmost", description="[U] Which point's forward travel along the initial heading (ul), at the end of the evaluation, is the paper's 'distance the biped travelled': 'rearmost' (default), the least of the waist's and both feet's travel, how far the whole biped got, so that no fall pays; 'waist', the waist's centre of mass (a forward fall pays about 3 ul, and walkers evolved to dive at the end); 'feet', the mean of the feet's centres (a backward fall that kicks the feet forward pays); 'rear_foot', the foot further back. Evidence: results/README.md.")
     touch_tolerance: float | None = Field(1e-3, ge=0, le=1, description="[U] A foot touches the ground when one of its contact points lies closer than this, ul. PyBullet also reports points up to its contact margin (about 0.02) apart, which would let a hopping foot read as touching and pass the airborne stop; null counts every reported point (runs stored before this field).")
 
 
 class NetworkSpec(_Section):
     """How genes become the networks' synaptic weights and what scale the inputs have."""
 
-    weight_scale: float = Field(1.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this. The paper bounds genome values, not weights; with weights in [-1, 1] and the sigmoid's slope of at most 1/2, a leg network is weak (shared/paper/PARAMETERS.md).")
+    weight_scale: float = Field(3.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this. The paper bounds genome values, not weights; with weights in [-1, 1] and the sigmoid's slope of at most 1/2 a leg network is weak, and 36 replicates at x 1 evolved no walker. x 3 gave the only multi-step champions of the scales screened (x 1, 2, 3, 5; results/README.md).")
     position_input_scale: float = Field(1.0, gt=0, le=100, description="[P] Global sensing's WP and FP inputs are the forward positions (ul) times this; the paper: 'proportional to position without further normalisation' (1).")
 
 
@@ -366,6 +366,7 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("episode", "touch_tolerance"): None,
     ("network", "weight_scale"): 1.0,
     ("network", "position_input_scale"): 1.0,
+    ("episode", "fitness"): "waist",
     ("actuator", "output_map"): "range",
     ("physics", "merge_fixed_links"): False,
     ("physics", "cone_friction"): True,

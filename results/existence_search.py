@@ -26,7 +26,7 @@ from walker_check import check  # noqa: E402
 
 from bipedga import episode  # noqa: E402
 from bipedga.executor import LocalExecutor  # noqa: E402
-from bipedga.spec import dump_spec, spec_from_text  # noqa: E402
+from bipedga.spec import dump_spec, load_spec, spec_from_text  # noqa: E402
 from bipedga.store import read_champion, write_champion  # noqa: E402
 
 
@@ -49,9 +49,10 @@ def main() -> None:
     ap.add_argument("--penalty", type=float, default=5.0)
     ap.add_argument("--sigma", type=float, default=0.15)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--spec", help="evaluate under this spec file instead of the start champion's stored spec")
     args = ap.parse_args()
     champ = read_champion(args.start, with_trajectory=False)
-    spec = spec_from_text(champ.spec_text, source=args.start)
+    spec = load_spec(args.spec) if args.spec else spec_from_text(champ.spec_text, source=args.start)
     decimals = spec.ga.decimals
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -81,7 +82,7 @@ def main() -> None:
                 print(f"iteration {it}: best score {best:.3f} walker={ok} {facts}", flush=True)
                 if ok:
                     result = episode.evaluate(spec, genomes[k], record=True)  # the spec's own episode length
-                    stored = replace(champ, genome=genomes[k], fitness=result.fitness, steps=result.steps,
+                    stored = replace(champ, spec_text=text, genome=genomes[k], fitness=result.fitness, steps=result.steps,
                                      stop_reason=result.stop_reason, trajectory=result.trajectory)
                     write_champion(out / "walker.h5", stored)
                     np.savetxt(out / "walker_genome.txt", genomes[k][None, :], fmt="%.2f", delimiter=", ")

@@ -63,7 +63,7 @@ def test_control_loop_replayed_from_the_trajectory(make_spec, random_genome, con
     np.testing.assert_allclose(tr["joint_target"][:k0], np.tile(ctl.to_range(parts.initial, ranges), (k0, 1)))
     assert not tr["hidden"][:k0].any()
     # From step k0 on, a fresh network fed the recorded sensors reproduces every output.
-    ref = ctl.Network(a, parts.weights)
+    ref = ctl.Network(a, parts.weights * spec.network.weight_scale)
     for t in range(k0, r.steps):
         scaled = np.clip(ctl.from_range(tr["joint_angle"][t - 1], ranges), -1, 1)
         touch = np.where(tr["foot_contact"][t - 1] > 0, 1.0, -1.0)

@@ -1,0 +1,41 @@
+"""The shipped hand-made and found genomes do what their docstrings say, under today's defaults."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from bipedga import analysis, episode, handmade
+from bipedga.spec import Spec, spec_from_text
+from bipedga.store import read_champion
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO / "results"))
+from walker_check import check  # noqa: E402  (the independent walker test of issue 13)
+
+
+def test_the_existence_walker_walks_5000_steps_under_the_defaults():
+    """Both walker tests, bipedga's analysis and results/walker_check.py, on a 5000-step re-run."""
+    r = episode.evaluate(Spec(), handmade.existence_walker(), record=True, steps=5000)
+    assert r.stop_name == "completed" and r.steps == 5000
+    gait = analysis.analyse(r.trajectory, r.stop_name)
+    assert gait.stable, gait.unstable_because
+    assert gait.distance > 15.0  # ul in 5000 steps: the paper's decoupled mean was 15.6
+    assert min(gait.touchdowns) >= 40
+    assert abs(gait.phase_difference - np.pi) < 0.5  # the hips swing in anti-phase
+    ok, facts = check(r.trajectory, r.stop_name, 5000)
+    assert ok, facts
+
+
+def test_the_existence_walker_file_holds_the_same_genome_and_the_default_spec():
+    champ = read_champion(REPO / "results" / "existence" / "walker.h5", with_trajectory=False)
+    assert np.array_equal(champ.genome, handmade.existence_walker())
+    assert spec_from_text(champ.spec_text).science_hash() == Spec(name="existence").science_hash()
+    assert episode.evaluate(Spec(), champ.genome).fitness == champ.fitness
+
+
+def test_genes_are_what_the_paper_s_ga_can_hold():
+    g = handmade.existence_walker()
+    assert g.shape == (60,) and np.all(np.abs(g) <= 1.0) and np.array_equal(g, np.round(g, 2))
