@@ -27,6 +27,7 @@ from bipedga import episode, store
 from bipedga.episode import STOP_REASONS
 from bipedga.evolve import evaluate_population
 from bipedga.executor import LocalExecutor, make_executor
+from bipedga.handmade import standing
 from bipedga.spec import parse_spec
 
 TIMEOUT = 180
@@ -358,7 +359,7 @@ def test_a_genome_that_blows_up_scores_zero_as_unstable_in_a_worker(make_spec):
     from test_episode import LAUNCH, ZERO_G_VIOLENT  # the runaway found for test_episode's in-process check
 
     spec = make_spec(**ZERO_G_VIOLENT, run={"chunk_size": 1})
-    genomes = np.array([LAUNCH, np.zeros_like(LAUNCH)])
+    genomes = np.array([LAUNCH, standing()])  # standing: completes in this world (all zeros blows up too)
     ex = LocalExecutor(1)
     try:
         res = evaluate_population(spec, genomes, ex)
