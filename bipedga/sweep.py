@@ -105,10 +105,11 @@ class Sweep:
 
 
 # -- the sweep file ---------------------------------------------------------------------------------
-def _deep_update(base: dict, extra: dict) -> dict:
+def deep_update(base: dict, extra: dict) -> dict:
+    """`base` with `extra`'s nested mappings merged into it, key by key (in place)."""
     for k, v in extra.items():
         if isinstance(v, dict) and isinstance(base.get(k), dict):
-            _deep_update(base[k], v)
+            deep_update(base[k], v)
         else:
             base[k] = v
     return base
@@ -218,7 +219,7 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
         base = parse_spec(copy.deepcopy(sweep.spec), source=f"{path}: spec").model_dump(mode="json")
     if not isinstance(sweep.overrides, dict):
         raise BipedgaError(f"{path}: overrides must be a mapping of spec sections")
-    base = _deep_update(base, copy.deepcopy(sweep.overrides))
+    base = deep_update(base, copy.deepcopy(sweep.overrides))
     if execution:
         base["run"].update({k: v for k, v in execution.items() if v is not None})
     base_spec = parse_spec(base, source=f"{path}: overrides")

@@ -16,6 +16,7 @@ import pytest
 
 from bipedga import controller as ctl
 from bipedga.spec import Spec, parse_spec
+from bipedga.sweep import deep_update  # the sweep's own merge of nested spec fields
 
 REPO = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
@@ -38,15 +39,6 @@ def bipedga_exe() -> Path:
     return exe
 
 
-def _deep_update(base: dict, extra: dict) -> dict:
-    for k, v in extra.items():
-        if isinstance(v, dict) and isinstance(base.get(k), dict):
-            _deep_update(base[k], v)
-        else:
-            base[k] = v
-    return base
-
-
 @pytest.fixture(scope="session")
 def make_spec() -> Callable[..., Spec]:
     """make_spec(controller=..., episode={...}, ...): a validated Spec, short episodes unless told otherwise."""
@@ -58,7 +50,7 @@ def make_spec() -> Callable[..., Spec]:
         data = {"name": "test", "episode": {"steps": 150, "fitness": "waist"}, "actuator": {"kp": 3.0, "max_torque": 30.0},
                 "network": {"weight_scale": 1.0},
                 "ga": {"population": 8, "generations": 3}, "run": {"replicates": 1, "workers": 0}}
-        return parse_spec(_deep_update(data, sections), source="test")
+        return parse_spec(deep_update(data, sections), source="test")
 
     return make
 
