@@ -103,7 +103,7 @@ class EpisodeSpec(_Section):
 class NetworkSpec(_Section):
     """How genes become the networks' synaptic weights and what scale the inputs have."""
 
-    weight_scale: float = Field(3.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this. The paper bounds genome values, not weights; with weights in [-1, 1] and the sigmoid's slope of at most 1/2 a leg network is weak, and 36 replicates at x 1 evolved no walker. x 3 gave the only multi-step champions of the scales screened (x 1, 2, 3, 5; results/README.md).")
+    weight_scale: float = Field(3.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this. The paper bounds genome values, not weights; with weights in [-1, 1] and the sigmoid's slope of at most 1/2 a leg network is weak, and 36 replicates at x 1 evolved no walker. x 3 gave the first walkers (shared/paper/PARAMETERS.md: 2 of 9 replicates at population 100, under the waist fitness; x 2 and x 5 gave none) and every walker of results/README.md; other scales are not yet screened under the rearmost fitness.")
     position_input_scale: float = Field(1.0, gt=0, le=100, description="[P] Global sensing's WP and FP inputs are the forward positions (ul) times this; the paper: 'proportional to position without further normalisation' (1).")
 
 
