@@ -179,10 +179,9 @@ def test_zero_steps(make_spec):
 
 
 def test_committed_champions_replay_through_the_compiled_loop():
-    """Every committed champion of results/ gives its stored figures again."""
-    files = sorted(REPO.glob("results/**/best.h5"))
-    if not files:
-        pytest.skip("no committed results")
+    """Every committed champion file of results/ (every .h5 but the evolution files) gives its stored figures again."""
+    files = sorted(p for p in REPO.glob("results/**/*.h5") if p.name != "evolution.h5")
+    assert any(p.name == "walker.h5" for p in files)  # the shipped existence walker at least
     for path in files:
         champ = read_champion(path, with_trajectory=False)
         spec = spec_from_text(champ.spec_text, source=str(path))
