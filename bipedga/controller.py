@@ -252,12 +252,7 @@ def ordered_dot(z: np.ndarray, w: np.ndarray, out: np.ndarray) -> np.ndarray:
 def _tanh_into(a: np.ndarray, out: np.ndarray) -> None:
     """out = tanh(a) by the C library's scalar tanh, as the compiled loop computes it (numpy's
     vectorised tanh differs in the last bit between CPU generations)."""
-    flat_in, flat_out = a.reshape(-1), out.reshape(-1) if out.flags.c_contiguous else None
-    values = [math.tanh(v) for v in flat_in.tolist()]
-    if flat_out is not None:
-        flat_out[:] = values
-    else:
-        out[...] = np.reshape(values, out.shape)
+    out[...] = np.reshape([math.tanh(v) for v in a.ravel().tolist()], out.shape)
 
 
 def to_range(values: np.ndarray, ranges: np.ndarray) -> np.ndarray:
