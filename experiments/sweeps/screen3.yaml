@@ -1,0 +1,14 @@
+# Screen 3 (issue 13, results/README.md): does the lab's pure-scale motor map (knee straight for
+# half of its outputs) and a near no-slip friction get the paper's GA past the lunge optimum?
+# Decoupled, the paper's population and seed of results/decoupled (2003), 6 replicates, its first
+# 60 generations: generation g of replicate r draws from (seed, r, g), so the control point
+# (output_map range, friction 1) is results/decoupled's own first 60 generations, and a point's
+# run directory can be extended to the full 300 with `bipedga resume DIR --generations 300`.
+#   bipedga sweep experiments/sweeps/screen3.yaml --out runs/sweeps/screen3
+base: ../decoupled.yaml
+grid:
+  actuator.output_map: [scale]
+  physics.friction: [1.0, 5.0]
+overrides:
+  ga: {generations: 60}
+rerun_steps: 5000
