@@ -1,0 +1,13 @@
+# Screen 4 (issue 13, results/README.md): the torque ceiling under the rearmost fitness. tau_max
+# 45 was chosen under the waist fitness (at 30 a forward fall paid almost as well as walking);
+# open-loop hip sinusoids walk 4.3 ul at 30 and 10.5 ul at 45 in 2000 steps, so a higher
+# ceiling may make walking pay more than the lunge optimum of results/decoupled.
+# Same seed, population and 60 generations as screen 3; the control is results/decoupled's own
+# first 60 generations (results/champions_at.py results/decoupled 59).
+#   bipedga sweep experiments/sweeps/screen4.yaml --out runs/sweeps/screen4
+base: ../decoupled.yaml
+grid:
+  actuator.max_torque: [30.0, 60.0]
+overrides:
+  ga: {generations: 60}
+rerun_steps: 5000
