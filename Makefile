@@ -14,15 +14,14 @@ $(STAMP): pyproject.toml setup.py bipedga/_loop.c
 
 install: $(STAMP)  ## create .venv and install bipedga with its test extras
 
-demo: $(STAMP)  ## evolve the quick demo experiment, plot it, then replay and film the shipped walker
+demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 25 generations), plot it, replay and film its champion
 	$(BIN)/bipedga evolve experiments/quick.yaml --out runs/quick --overwrite
 	$(BIN)/bipedga plot runs/quick --out runs/quick/figures
 	@echo
-	@echo "A run this small (population 40, 25 generations) does not evolve a walker. Next: a walker that"
-	@echo "evolution did find at the paper's population (screen 1, results/README.md), made stable for 5000"
-	@echo "steps by the existence search, replayed under today's defaults and filmed:"
-	$(BIN)/bipedga replay results/existence/walker.h5 --steps 2000 --video runs/quick/walker.mp4
-	@echo "Figures: runs/quick/figures/   Walker video: runs/quick/walker.mp4"
+	@echo "The champion of 25 generations at the paper's population (results/README.md, section 5),"
+	@echo "re-run for 5000 steps (2.5 times its evaluation) and filmed:"
+	$(BIN)/bipedga replay runs/quick/best.h5 --steps 5000 --video runs/quick/walker.mp4
+	@echo "Figures: runs/quick/figures/   Video: runs/quick/walker.mp4"
 
 test: $(STAMP)  ## run the whole test suite
 	$(BIN)/python -m pytest -q

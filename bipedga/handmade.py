@@ -29,11 +29,12 @@ def standing(controller: Controller | str = Controller.decoupled) -> np.ndarray:
     return np.concatenate(blocks)
 
 
-#: A decoupled genome that walks for 5000 steps (21.2 ul, 43 and 45 touch-downs in the second
-#: half, hips in anti-phase) under bipedga's defaults. Found by results/existence_search.py
-#: (CMA-ES, seed 1, 42 iterations) from a champion of screen 1 that walked 10.5 ul before falling
-#: at step 2395; genes in [-1, 1] with 2 decimals, as the paper's GA holds them. Also stored as a
-#: champion file, results/existence/walker.h5.
+#: A decoupled genome that walks for 5000 steps under bipedga's defaults (25.7 ul, 106 and 103
+#: touch-downs, hips in anti-phase at τ_max 60; it was found at τ_max 45, where it walks 21.2 ul).
+#: Found by results/existence_search.py (CMA-ES, seed 1, 42 iterations) from a champion of
+#: screen 1 that walked 10.5 ul before falling at step 2395; genes in [-1, 1] with 2 decimals, as
+#: the paper's GA holds them. Also stored as a champion file, results/existence/walker.h5 (and,
+#: under the τ_max-45 spec it was found on, results/existence/walker_tau45.h5).
 EXISTENCE_WALKER = (
     1.00, -0.36, -0.07, -0.78, 0.21, 0.21, 0.89, 0.19, 0.39, -0.46, -0.48, 0.99, 0.06, -0.75, -0.05, -0.93,
     0.90, 0.28, 0.68, 0.86, -0.57, 0.89, 0.56, -0.92, -0.64, -0.54, 0.61, -0.58, -0.95, 1.00, 0.98, 0.31,

@@ -71,7 +71,7 @@ class ActuatorSpec(_Section):
 
     kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s.")
     output_map: Literal["range", "scale"] = Field("range", description="[U] How a motor output o in [-1, 1] becomes a desired angle: 'range', linearly onto the joint's range (o = 0 is its middle); or 'scale', the lab's later code, a pure scale o * max(|low|, |high|) (o = 0 is straight, and half of the knee's outputs press it against its straight stop). The paper: outputs 'are scaled to fit the range'.")
-    max_torque: float = Field(45.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. Chosen (README, 'Which defaults are recovered'): the body cannot stand on one leg by force (the stance hip roll would need about 57) and must rock, yet open-loop hip sinusoids can walk about 10 ul in 2000 steps, the paper's scale.")
+    max_torque: float = Field(60.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. Chosen by screening (README, 'Which defaults are recovered'; results/README.md, screens 4 and 8): with the paper's GA, 60 generations of 6 replicates evolved walkers in 4 of 6 at 60 and in none at 30, 45, 50 and 55 (1 of 6 at 45 by bipedga's own test only); 60 is about the least at which the stance hip roll can carry the body on one leg (about 57 is needed).")
 
 
 class PhysicsSpec(_Section):

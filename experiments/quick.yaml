@@ -1,11 +1,14 @@
-# The demo: a small decoupled run that shows fitness rising in about two minutes on 2 cores.
+# The demo: one decoupled replicate at the paper's population, 25 of its 300 generations, about
+# two to three minutes on 2 cores. With the seed of experiments/decoupled.yaml this is
+# results/decoupled's replicate 0 (generation g of replicate r draws from (seed, r, g)), whose
+# champion first walks at generation 16 and, by generation 24, walks about 26 ul in 5000 steps.
 # Everything not written here takes its default (see `bipedga validate experiments/quick.yaml`).
 name: quick
 controller: decoupled
 ga:
-  population: 40
+  population: 200
   generations: 25
 run:
-  seed: 1
+  seed: 2003
   replicates: 1
   workers: 2

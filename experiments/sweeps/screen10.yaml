@@ -1,0 +1,13 @@
+# Screen 10 (issue 13, results/README.md): global sensing's position inputs. WP and FP are the
+# forward positions in ul, "proportional to position without further normalisation"; with
+# weight = gene x 3 a walker 10 ul on drives its hidden neurons with up to 30 per weight, so its
+# gait changes as it travels. A factor of 0.1 keeps them proportional, in about [0, 4] over a
+# 5000-step walk. Screen 9's setting otherwise (torque ceiling 60, seed 2003, 60 generations).
+#   bipedga sweep experiments/sweeps/screen10.yaml --out runs/sweeps/screen10
+base: ../global_sensing.yaml
+grid:
+  network.position_input_scale: [0.1]
+overrides:
+  actuator: {max_torque: 60.0}
+  ga: {generations: 60}
+rerun_steps: 5000
