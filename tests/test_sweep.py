@@ -254,7 +254,8 @@ def test_every_shipped_sweep_validates(repo):
     assert {"example.yaml", "tiny.yaml"} <= {f.name for f in files}
     for f in files:
         sweep = load_sweep(f)
-        assert len(sweep.points) >= 2 and len({p.spec.run.seed for p in sweep.points}) == 1
+        # A one-point screen is compared with a control run outside it (results/README.md names it).
+        assert sweep.points and len({p.spec.run.seed for p in sweep.points}) == 1, f.name
 
 
 def test_point_names_are_readable_and_safe():
