@@ -363,7 +363,11 @@ class ReplicateOutcome:
 
 def rerun_outcome(spec: Spec, genome: np.ndarray, steps: int) -> dict[str, Any]:
     """Re-run a champion for `steps` steps, recorded, and class it (a picklable task for the workers)."""
-    result = episode.evaluate(spec, genome, record=True, steps=steps)
+    return outcome_of(episode.evaluate(spec, genome, record=True, steps=steps))
+
+
+def outcome_of(result: episode.EpisodeResult) -> dict[str, Any]:
+    """A recorded re-run's class and the figures the sweep's tables show of it."""
     gait = analysis.analyse(result.trajectory, result.stop_name)
     return {"outcome": analysis.outcome(gait), "rerun_distance": float(result.fitness), "rerun_steps": int(result.steps),
             "stop_reason": result.stop_name, "touchdowns_left": int(gait.touchdowns[0]),

@@ -17,7 +17,7 @@ from walker_check import check  # this folder's independent test
 
 from bipedga import episode, store
 from bipedga import spec as spec_module
-from bipedga.sweep import rerun_outcome
+from bipedga.sweep import outcome_of
 
 
 def main() -> None:
@@ -32,8 +32,8 @@ def main() -> None:
         ev = store.read_evolution(path)
         g = min(args.generation, len(ev.champion_fitness) - 1)
         genome = ev.champion_genome[g]
-        o = rerun_outcome(spec, genome, args.steps)
-        r = episode.evaluate(spec, genome, record=True, steps=args.steps)
+        r = episode.evaluate(spec, genome, record=True, steps=args.steps)  # one re-run for both tests
+        o = outcome_of(r)
         ok, _ = check(r.trajectory, r.stop_name, args.steps)
         print(f"{path.parent.name},{g},{ev.champion_fitness[g]:.3f},{o['outcome']},{o['rerun_distance']:.2f},"
               f"{o['rerun_steps']},{o['stop_reason']},{o['touchdowns_left']}/{o['touchdowns_right']},{o['alternations']},"

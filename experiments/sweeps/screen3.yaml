@@ -1,8 +1,9 @@
 # Screen 3 (issue 13, results/README.md): does the lab's pure-scale motor map (knee straight for
 # half of its outputs) and a near no-slip friction get the paper's GA past the lunge optimum?
-# Decoupled, the paper's population and seed of results/decoupled (2003), 6 replicates, its first
+# Decoupled, the paper's population and seed of experiments/decoupled.yaml (2003), 6 replicates,
 # 60 generations: generation g of replicate r draws from (seed, r, g), so the control point
-# (output_map range, friction 1) is results/decoupled's own first 60 generations, and a point's
+# (output_map range, friction 1, τ_max 45) is the first 60 generations of the τ_max-45 run
+# (results/previous_defaults/decoupled_tau45, evolution files in git history), and a point's
 # run directory can be extended to the full 300 with `bipedga resume DIR --generations 300`.
 #   bipedga sweep experiments/sweeps/screen3.yaml --out runs/sweeps/screen3
 base: ../decoupled.yaml

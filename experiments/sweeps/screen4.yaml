@@ -1,9 +1,9 @@
 # Screen 4 (issue 13, results/README.md): the torque ceiling under the rearmost fitness. tau_max
 # 45 was chosen under the waist fitness (at 30 a forward fall paid almost as well as walking);
 # open-loop hip sinusoids walk 4.3 ul at 30 and 10.5 ul at 45 in 2000 steps, so a higher
-# ceiling may make walking pay more than the lunge optimum of results/decoupled.
-# Same seed, population and 60 generations as screen 3; the control is results/decoupled's own
-# first 60 generations (results/champions_at.py results/decoupled 59).
+# ceiling may make walking pay more than the lunge optimum of the τ_max-45 paper-budget run.
+# Same seed, population and 60 generations as screen 3; the control is that run's own first 60
+# generations (results/screens/control_generation59.csv, from results/champions_at.py).
 #   bipedga sweep experiments/sweeps/screen4.yaml --out runs/sweeps/screen4
 base: ../decoupled.yaml
 grid:
