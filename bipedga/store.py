@@ -1,13 +1,18 @@
 """The HDF5 run store (the only module that imports h5py); its layout is documented in README.md.
 
-Evolution files grow one generation at a time and are flushed after each, so a crash loses
-at most the generation in progress; the attribute `generations_complete` says how many
-generations are whole (a resumed run truncates anything past it). Champion files are
-written to a temporary name and renamed, so a reader never sees half a champion.
+No file on disk is ever modified in place. HDF5 is not crash-safe when it updates a file
+(its metadata is written in many pieces, and some of it before a flush), so a process
+killed while it appends can leave a file whose earlier generations no longer read. An
+evolution file is therefore kept in memory while its run writes it, and after each
+generation its whole image is written to a temporary name and renamed over the file: on
+disk it is always the state after some whole generation. Champion files are written the
+same way. A writer holds a lock on its replicate directory so that a second run cannot
+take it over.
 """
 
 from __future__ import annotations
 
+import fcntl
 import io
 import os
 import re
@@ -77,12 +82,13 @@ def _uninterrupted() -> Iterator[None]:
                 signal.raise_signal(signal.SIGINT)
 
 
-def _open(path: Path, kind: str | None, mode: str = "r") -> h5py.File:
-    """Open a bipedga file of `kind` ('champion', 'evolution'; None: either), or raise a one-line error naming it
-    and the problem.
+def _open(path: Path, kind: str | None, in_memory: bool = False) -> h5py.File:
+    """Open a bipedga file of `kind` ('champion', 'evolution'; None: either) to read, or raise a one-line error
+    naming it and the problem. `in_memory`: load it into memory to be changed there (HDF5's core
+    driver, which never writes back); the caller saves it with `_save`.
 
-    Reading a file that a running `bipedga evolve` holds open (HDF5 locks it) is allowed: the
-    writer flushes whole generations only, and readers look at complete ones only.
+    A file that another process holds HDF5's lock on (an older bipedga writing it in place) is read
+    without the lock: writers only ever replace a file whole.
     """
     path = Path(path)
     noun = f"{kind} file" if kind else "bipedga file"
@@ -92,14 +98,15 @@ def _open(path: Path, kind: str | None, mode: str = "r") -> h5py.File:
     if path.is_dir():
         raise BipedgaError(f"{path}: is a directory, expected {a_noun}")
     try:
+        memory = {"driver": "core", "backing_store": False} if in_memory else {}
         try:
-            f = h5py.File(path, mode)
+            f = h5py.File(path, "r+" if in_memory else "r", **memory)
         except OSError as exc:
             if not _locked(exc):
                 raise
-            if mode != "r":
-                raise BipedgaError(f"{path}: in use by another process (is a bipedga evolve still running on it?)") from None
-            f = h5py.File(path, mode, locking=False)
+            if in_memory:
+                raise BipedgaError(f"{path}: {_IN_USE}") from None
+            f = h5py.File(path, "r", locking=False)
     except OSError as exc:
         text = str(exc).lower()
         if "truncated" in text or "eof" in text:
@@ -204,12 +211,48 @@ def _check_layout(path: Path, f: h5py.File, kind: str) -> None:
         raise BipedgaError(f"{path}: {kind} file is incomplete or damaged ({exc})") from None
 
 
-def in_use(path: Path) -> bool:
-    """Whether another process holds the file open for writing (HDF5's file lock): a running evolve.
+_IN_USE = "in use by another process (is a bipedga evolve still running on it?)"
 
-    Best effort: where file locking is off (HDF5_USE_FILE_LOCKING=FALSE, some network file
-    systems) it says False.
+
+def _lock_directory(path: Path) -> int:
+    """Take the lock on the directory of an evolution file that its writer holds, or raise; returns the lock's fd.
+
+    flock, not HDF5's lock: the file itself is replaced at every generation. The lock ends with
+    the process however it ends, and spawned workers do not inherit it.
     """
+    try:
+        fd = os.open(path.parent, os.O_RDONLY | os.O_DIRECTORY)
+    except OSError as exc:
+        raise BipedgaError(f"{path.parent}: cannot open the replicate directory: {exc.strerror or exc}") from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise BipedgaError(f"{path}: {_IN_USE}") from None
+    except OSError:
+        pass  # a file system without flock: run unguarded rather than not at all
+    return fd
+
+
+def in_use(path: Path) -> bool:
+    """Whether a running evolve writes this evolution file (it holds its directory's lock, or, for
+    an older bipedga, HDF5's lock on the file).
+
+    Best effort: where file locking is off (some network file systems) it says False.
+    """
+    path = Path(path)
+    try:
+        fd = os.open(path.parent, os.O_RDONLY | os.O_DIRECTORY)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
     try:
         h5py.File(path, "r").close()
     except OSError as exc:
@@ -305,25 +348,25 @@ class Champion:
 _SPACE_MARGIN = 64 * 1024
 
 
-def _check_space(path: Path, nbytes: int, what: str) -> None:
-    """Refuse a write that the disk, or the file-size limit (ulimit -f), cannot hold, before HDF5 starts it.
+def _check_space(path: Path, size: int, what: str) -> None:
+    """Refuse to write a file of about `size` bytes that the disk, or the file-size limit (ulimit -f),
+    cannot hold, before anything is changed.
 
-    A write that fails inside HDF5 (2.0) cannot be recovered from: the library may even crash
-    the process. The generations already complete are safe either way (resume continues them).
+    The new image is written beside the old file before it replaces it, so the disk must hold
+    both for a moment. The file on disk is untouched either way (resume continues it).
     """
-    need = nbytes + _SPACE_MARGIN
+    need = size + _SPACE_MARGIN
     try:
         free = shutil.disk_usage(path.parent).free
-        size = path.stat().st_size if path.exists() else 0
     except OSError:
         return
     if free < need:
         raise BipedgaError(f"{path}: cannot write {what}: No space left on device "
                            f"({free // 1024} KiB free, about {need // 1024} KiB needed)")
     limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
-    if limit != resource.RLIM_INFINITY and size + need > limit:
+    if limit != resource.RLIM_INFINITY and need > limit:
         raise BipedgaError(f"{path}: cannot write {what}: File too large (the file-size limit, ulimit -f, is "
-                           f"{limit // 1024} KiB; the file would need about {(size + need) // 1024} KiB)")
+                           f"{limit // 1024} KiB; the file would need about {need // 1024} KiB)")
 
 
 def _image(build: Callable[[h5py.File], None]) -> bytes:
@@ -412,17 +455,18 @@ class Evolution:
 class EvolutionWriter:
     """Appends generations to one replicate's evolution file.
 
-    Each generation is flushed before `generations_complete` counts it, and that count is
-    flushed by itself, so a process killed at any moment leaves a file whose counted
-    generations are all on disk. Ctrl-C is held back while a write is in progress.
+    The file is changed in memory; `_save` writes its whole image to disk atomically after
+    each generation (and each status change), so a process killed at any moment leaves the
+    file as it was after some whole generation. Ctrl-C is held back while a write is in progress.
     """
 
     _GENERATION_DATA = ("fitness", "genomes", "steps", "stop_reason")
     _CHAMPION_DATA = ("fitness", "genome")
 
-    def __init__(self, path: Path, f: h5py.File) -> None:
+    def __init__(self, path: Path, f: h5py.File, lock: int) -> None:
         self.path = path
         self.f = f
+        self._lock = lock
 
     @classmethod
     def create(cls, path: Path, attrs: dict, population: int, length: int) -> EvolutionWriter:
@@ -448,15 +492,23 @@ class EvolutionWriter:
             c.create_dataset("genome", (0, length), maxshape=(None, length), dtype="f8", chunks=(16, length))
             c.create_group("trajectories")
 
-        _write_atomically(path, _image(build), "evolution file")
-        return cls(path, _open(path, "evolution", mode="a"))
+        lock = _lock_directory(path)
+        try:
+            _write_atomically(path, _image(build), "evolution file")
+            return cls(path, _open(path, "evolution", in_memory=True), lock)
+        except BaseException:
+            os.close(lock)
+            raise
 
     @classmethod
     def reopen(cls, path: Path) -> EvolutionWriter:
-        """Open an existing file to continue it, dropping any partly written generation."""
+        """Open an existing file to continue it, dropping anything past its last complete generation
+        (which only a file written in place, by an older bipedga or by hand, can hold)."""
         path = Path(path)
-        f = _open(path, "evolution", mode="a")
+        lock = _lock_directory(path)
+        f = None
         try:
+            f = _open(path, "evolution", in_memory=True)
             with _uninterrupted():
                 done = int(f.attrs["generations_complete"])
                 datasets = ([f["generations"][n] for n in cls._GENERATION_DATA]
@@ -472,17 +524,26 @@ class EvolutionWriter:
                     if int(key) >= done:
                         del trajectories[key]
                 f.attrs.modify("status", "running")
-                f.flush()
-        except BipedgaError:
+            writer = cls(path, f, lock)
+            writer._save("the run status")
+            return writer
+        except BaseException as exc:
             _close_quietly(f)
+            os.close(lock)
+            if isinstance(exc, (KeyError, ValueError)):
+                raise BipedgaError(f"{path}: evolution file is incomplete or damaged ({exc})") from None
+            if isinstance(exc, _H5_ERRORS):
+                raise BipedgaError(f"{path}: cannot continue the evolution file: {_reason(exc)}") from None
             raise
-        except (KeyError, ValueError) as exc:
-            _close_quietly(f)
-            raise BipedgaError(f"{path}: evolution file is incomplete or damaged ({exc})") from None
+
+    def _save(self, what: str) -> None:
+        """Write the file's whole image to disk atomically (a full disk is then a plain OSError)."""
+        try:
+            self.f.flush()
+            image = self.f.id.get_file_image()
         except _H5_ERRORS as exc:
-            _close_quietly(f)
-            raise BipedgaError(f"{path}: cannot continue the evolution file: {_reason(exc)}") from None
-        return cls(path, f)
+            raise BipedgaError(f"{self.path}: cannot write {what}: {_reason(exc)}") from None
+        _write_atomically(self.path, image, what)
 
     @property
     def generations_complete(self) -> int:
@@ -494,15 +555,16 @@ class EvolutionWriter:
 
     def append(self, generation: int, genomes: np.ndarray, fitness: np.ndarray, steps: np.ndarray,
                stop_reason: np.ndarray, champion: int, trajectory: dict[str, np.ndarray] | None) -> None:
-        """Write one whole generation and flush it; only then mark it complete, and flush that."""
+        """Add one whole generation and write the file; on failure the file on disk is as before."""
         if generation != self.generations_complete:
             raise ValueError(f"generation {generation} written out of order (have {self.generations_complete})")
+        what = f"generation {generation}"
         arrays = [genomes, fitness, steps, stop_reason, genomes[champion], *(trajectory or {}).values()]
-        _check_space(self.path, sum(a.nbytes if isinstance(a, PackedArray) else np.asarray(a).nbytes for a in arrays),
-                     f"generation {generation}")
+        _check_space(self.path, self.f.id.get_filesize()
+                     + sum(a.nbytes if isinstance(a, PackedArray) else np.asarray(a).nbytes for a in arrays), what)
         g, c = self.f["generations"], self.f["champions"]
-        try:
-            with _uninterrupted():
+        with _uninterrupted():
+            try:
                 for name, values in zip(self._GENERATION_DATA, (fitness, genomes, steps, stop_reason)):
                     g[name].resize(generation + 1, axis=0)
                     g[name][generation] = values
@@ -511,46 +573,38 @@ class EvolutionWriter:
                     c[name][generation] = values
                 if trajectory is not None:
                     _write_trajectory(c["trajectories"].create_group(f"{generation:04d}"), trajectory)
-                self.f.flush()
-                # Rewritten in place (one small write), unlike attrs[...] = which makes a new attribute.
                 self.f.attrs.modify("generations_complete", generation + 1)
-                self.f.flush()
-        except _H5_ERRORS as exc:
-            raise BipedgaError(f"{self.path}: cannot write generation {generation}: {_reason(exc)}") from None
+            except _H5_ERRORS as exc:
+                raise BipedgaError(f"{self.path}: cannot write {what}: {_reason(exc)}") from None
+            self._save(what)
 
     def set_status(self, status: str) -> None:
-        try:
-            with _uninterrupted():
-                self.f.attrs.modify("status", status)
-                self.f.flush()
-        except _H5_ERRORS as exc:
-            raise BipedgaError(f"{self.path}: cannot write the run status: {_reason(exc)}") from None
+        with _uninterrupted():
+            self.f.attrs.modify("status", status)
+            self._save("the run status")
 
     def set_spec(self, spec_text: str, spec_hash: str) -> None:
         """Record the spec a continued run goes on under (a run extended to more generations)."""
-        try:
-            with _uninterrupted():
-                self.f.attrs["spec"] = spec_text
-                self.f.attrs["spec_hash"] = spec_hash
-                self.f.flush()
-        except _H5_ERRORS as exc:
-            raise BipedgaError(f"{self.path}: cannot write the run's spec: {_reason(exc)}") from None
+        with _uninterrupted():
+            self.f.attrs["spec"] = spec_text
+            self.f.attrs["spec_hash"] = spec_hash
+            self._save("the run's spec")
 
     def abandon(self, status: str) -> None:
         """Record why the run stopped, if the file can still be written, and close it; never raises,
         because the error that stopped the run is the one to report."""
         try:
             self.set_status(status)
-        except BipedgaError:
+        except (BipedgaError, *_H5_ERRORS):
             pass
-        _close_quietly(self.f)
+        self.close()
 
     def close(self) -> None:
-        if self.f.id.valid:
-            try:
-                self.f.close()
-            except _H5_ERRORS as exc:
-                raise BipedgaError(f"{self.path}: cannot close the evolution file: {_reason(exc)}") from None
+        """Release the file (every change is already on disk) and the directory's lock."""
+        _close_quietly(self.f)
+        if self._lock >= 0:
+            os.close(self._lock)
+            self._lock = -1
 
 
 def _close_quietly(f: h5py.File | None) -> None:

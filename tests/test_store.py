@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+import sys
+import time
 
 import h5py
 import numpy as np
@@ -121,14 +123,15 @@ def test_generations_must_be_appended_in_order(tmp_path):
 def test_reopen_drops_a_partly_written_generation(tmp_path):
     path = tmp_path / "e.h5"
     w, data = _write_evolution(path, generations=2, trajectories=(0, 1))
-    # A crash in the middle of generation 2: its rows are there, it is not marked complete.
-    g, c = w.f["generations"], w.f["champions"]
-    for name in ("fitness", "genomes", "steps", "stop_reason"):
-        g[name].resize(3, axis=0)
-    c["fitness"].resize(3, axis=0)
-    c["trajectories"].create_group("0002")
-    w.f.flush()
     w.close()
+    # A file written in place (an older bipedga, or by hand) and stopped in the middle of
+    # generation 2: its rows are there, it is not marked complete.
+    with h5py.File(path, "a") as f:
+        g, c = f["generations"], f["champions"]
+        for name in ("fitness", "genomes", "steps", "stop_reason"):
+            g[name].resize(3, axis=0)
+        c["fitness"].resize(3, axis=0)
+        c["trajectories"].create_group("0002")
     assert store.read_evolution(path).generations == 2  # readers see only whole generations
     w = store.EvolutionWriter.reopen(path)
     assert w.generations_complete == 2
@@ -139,6 +142,82 @@ def test_reopen_drops_a_partly_written_generation(tmp_path):
     w.append(2, data[0][0], data[0][1], data[0][2], data[0][3], 0, None)
     w.close()
     assert store.read_evolution(path).generations == 3
+
+
+def test_the_file_on_disk_is_replaced_whole_never_changed_in_place(tmp_path):
+    # HDF5 is not crash-safe when it changes a file; a new generation must reach the disk as a new file.
+    path = tmp_path / "e.h5"
+    w, data = _write_evolution(path, generations=2)
+    before = path.read_bytes()
+    with open(path, "rb") as old, h5py.File(path, "r") as reader:
+        inode = path.stat().st_ino
+        w.append(2, data[0][0], data[0][1], data[0][2], data[0][3], 0, {"time": np.arange(5) * 0.008})
+        w.set_status("complete")
+        assert path.stat().st_ino != inode
+        assert old.read() == before  # the file a reader had open is untouched
+        assert reader.attrs["generations_complete"] == 2 and reader["generations/fitness"].shape == (2, 6)
+    back = store.read_evolution(path)
+    assert back.generations == 3 and back.attrs["status"] == "complete" and back.trajectory_generations == [0, 2]
+    w.close()
+    assert not path.with_name(path.name + ".tmp").exists()
+
+
+def test_a_writer_holds_its_replicate_directory(tmp_path):
+    path = tmp_path / "e.h5"
+    w, _ = _write_evolution(path, generations=1)
+    assert store.in_use(path)
+    with pytest.raises(BipedgaError, match="in use by another process"):
+        store.EvolutionWriter.reopen(path)
+    assert store.read_evolution(path).generations == 1  # reading is always allowed
+    w.close()
+    assert not store.in_use(path)
+    store.EvolutionWriter.reopen(path).close()
+
+
+_APPEND_FOREVER = """
+import sys
+import numpy as np
+from pathlib import Path
+from bipedga import store
+path = Path(sys.argv[1])
+w = (store.EvolutionWriter.reopen(path) if path.exists() else
+     store.EvolutionWriter.create(path, {"spec": "name: x\\nga: {generations: 5000}\\n", "seed": 5, "replicate": 0,
+                                        "controller": "decoupled"}, 20, 60))
+print("ready", flush=True)
+while True:
+    g = w.generations_complete
+    rng = np.random.default_rng(g)  # generation g's content depends on g alone
+    traj = {"time": np.arange(400) * 0.008, "joint_angle": rng.normal(size=(400, 6))}
+    w.append(g, rng.normal(size=(20, 60)), rng.normal(size=20), np.full(20, 7, np.int32), np.zeros(20, np.int8), 0, traj)
+"""
+
+
+def test_killed_at_random_moments_the_file_keeps_every_complete_generation(tmp_path):
+    # The writer is SIGKILLed again and again in the middle of its appends; each time the file
+    # must read, continue, and hold exactly the generations it says are complete.
+    script = tmp_path / "append_forever.py"
+    script.write_text(_APPEND_FOREVER)
+    path = tmp_path / "e.h5"
+    rng = np.random.default_rng(3)
+    seen = 0
+    for _ in range(12):
+        proc = subprocess.Popen([sys.executable, str(script), str(path)], stdout=subprocess.PIPE, text=True)
+        assert proc.stdout.readline().strip() == "ready"
+        time.sleep(rng.uniform(0.05, 0.4))
+        proc.kill()
+        proc.wait()
+        back = store.read_evolution(path)
+        assert back.generations >= seen
+        seen = back.generations
+        for g in range(back.generations):
+            r = np.random.default_rng(g)
+            r.normal(size=(400, 6))  # the trajectory's, drawn first
+            assert np.array_equal(back.genomes[g], r.normal(size=(20, 60))) and np.array_equal(back.fitness[g], r.normal(size=20))
+        if back.trajectory_generations:
+            last = back.trajectory_generations[-1]
+            assert store.read_trajectory(path, last)["joint_angle"].shape == (400, 6)
+    assert 12 < seen < 5000  # the kills did land among the appends
+    store.EvolutionWriter.reopen(path).close()
 
 
 # -- h5dump --------------------------------------------------------------------------
