@@ -291,7 +291,7 @@ static Py_ssize_t buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const cha
  *     w_hidden, w_output, initial_targets, initial_motor, sense_gain, sense_offset, motor_gain, motor_offset,
  *     kp, max_torque, min_z, max_yaw, n_steps, n_initial, airborne_from, need_feet,
  *     position_input_scale, touch_tolerance, feet_merged, foot_offset, time_step,
- *     record, noise, pushes, on_step, world_frame)
+ *     record, noise, pushes, on_step, world_frame, mirrored_heading)
  * -> (steps_run, stop_reason, x0, x_end, (foot0_x left, right), (foot_x left, right))
  *
  * The one step loop of every episode (episode.evaluate); the optional parts cost nothing when None:
@@ -307,17 +307,18 @@ static Py_ssize_t buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const cha
 static PyObject *run(PyObject *self, PyObject *args)
 {
     unsigned long long client;
-    int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet, feet_merged, world_frame;
+    int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet, feet_merged, world_frame,
+        mirrored_heading;
     int joints[6], dofs[6], feet[2];
     PyObject *o_wh, *o_wo, *o_init, *o_motor0, *o_sg, *o_so, *o_mg, *o_mo, *o_rec, *o_noise, *o_push, *on_step;
     double kp, tau, min_z, max_yaw, pos_scale, touch_tol, foot_offset, dt;
-    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOOddddiiipddpddOOOOi", &client, &body, &ground,
+    if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOOddddiiipddpddOOOOip", &client, &body, &ground,
                           &joints[0], &joints[1], &joints[2], &joints[3], &joints[4], &joints[5],
                           &dofs[0], &dofs[1], &dofs[2], &dofs[3], &dofs[4], &dofs[5], &feet[0], &feet[1],
                           &arch, &n_nets, &n_in, &h, &cross, &o_wh, &o_wo, &o_init, &o_motor0, &o_sg, &o_so, &o_mg, &o_mo,
                           &kp, &tau, &min_z, &max_yaw, &n_steps, &n_initial, &airborne_from, &need_feet,
                           &pos_scale, &touch_tol, &feet_merged, &foot_offset, &dt, &o_rec, &o_noise, &o_push, &on_step,
-                          &world_frame))
+                          &world_frame, &mirrored_heading))
         return NULL;
     if (!api.bound) {
         PyErr_SetString(PyExc_RuntimeError, "bind() first");
@@ -410,13 +411,21 @@ static PyObject *run(PyObject *self, PyObject *args)
                     z[i][3] = touch[i];
                 }
                 if (arch == ARCH_GLOBAL) {
-                    double d = fabs(yaw - yaw0);
-                    double wo = max_yaw < d ? max_yaw : d; /* Python's min(d, max_yaw) */
+                    double d = yaw - yaw0, wo[2];
+                    if (mirrored_heading) { /* signed, + toward the net's own side: left is net 0 and +yaw */
+                        double c = d < -max_yaw ? -max_yaw : d; /* Python's min(max(d, -max_yaw), max_yaw) */
+                        c = max_yaw < c ? max_yaw : c;
+                        wo[0] = c;
+                        wo[1] = -c;
+                    } else {
+                        double a = fabs(d);
+                        wo[0] = wo[1] = max_yaw < a ? max_yaw : a; /* Python's min(|d|, max_yaw) */
+                    }
                     double wp = r.pos[0] - x0;
                     wp *= pos_scale;
                     for (int i = 0; i < 2; i++) {
                         double fp = r.feet_pos[i][0] - feet0[i];
-                        z[i][4] = wo;
+                        z[i][4] = wo[i];
                         z[i][5] = wp;
                         z[i][6] = fp * pos_scale;
                     }

@@ -418,6 +418,10 @@ def run() -> None:
     """Console-script entry point: BipedgaError becomes one line on stderr and exit code 1."""
     # `kill -USR1 PID` prints every thread's stack to stderr: to see where a run that seems stuck is.
     faulthandler.register(signal.SIGUSR1, all_threads=True)
+    # SIGTERM (`kill PID`, a batch system's stop) stops a run as Ctrl-C does: the run is marked
+    # interrupted and resumable. A job started in the background with `&` ignores SIGINT, so
+    # this is how such a run is stopped cleanly.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     try:
         app()
     except BipedgaError as exc:

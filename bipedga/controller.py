@@ -147,7 +147,8 @@ class InputBuffer:
     def fill(self, angles: np.ndarray, touch: np.ndarray, wo: float = 0.0, wp: float = 0.0,
              fp: np.ndarray | None = None) -> np.ndarray:
         """angles: 6 scaled joint angles in JOINT_NAMES order; touch: (left, right) in {-1, +1};
-        wo, wp: waist yaw deviation and forward position; fp: (left, right) forward foot positions."""
+        wo: waist yaw deviation, one value or (left, right); wp: waist forward position;
+        fp: (left, right) forward foot positions."""
         x, c = self.x, self.controller
         if c is Controller.monolithic:
             x[0, :6] = angles

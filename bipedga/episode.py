@@ -164,7 +164,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
         motor_gain, motor_offset, kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
         arch.uses_global_sensors or feet_fitness, spec.network.position_input_scale, math.inf if tol is None else tol,
         world.foot_offset is not None, world.foot_offset or 0.0, spec.physics.time_step,
-        rec, noise, pushes, callback, WORLD_FRAME)
+        rec, noise, pushes, callback, WORLD_FRAME, spec.network.heading_input == "mirrored")
     traj = None
     if record:
         traj = {name: rec[:steps_run, at].reshape((steps_run,) + shape) for name, (at, shape) in cols.items()}

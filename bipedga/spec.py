@@ -105,6 +105,7 @@ class NetworkSpec(_Section):
 
     weight_scale: float = Field(3.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this. The paper bounds genome values, not weights; with weights in [-1, 1] and the sigmoid's slope of at most 1/2 a leg network is weak, and 36 replicates at x 1 evolved no walker. x 3 gave the first walkers (shared/paper/PARAMETERS.md: 2 of 9 replicates at population 100, under the waist fitness; x 2 and x 5 gave none) and every walker of results/README.md; other scales are not yet screened under the rearmost fitness.")
     position_input_scale: float = Field(1.0, gt=0, le=100, description="[P] Global sensing's WP and FP inputs are the forward positions (ul) times this; the paper: 'proportional to position without further normalisation' (1).")
+    heading_input: Literal["magnitude", "mirrored"] = Field("magnitude", description="[P] Global sensing's WO input: 'magnitude', the paper's absolute turn of the waist from its initial yaw, capped at episode.max_yaw, in [0, 0.9] and the same for both legs (it says how far the biped veered, not to which side); 'mirrored', the signed deviation capped at +-max_yaw in the legs' mirrored (anatomical) convention, positive when the waist has turned toward the network's own side, so that two identical networks can steer.")
 
 
 class GASpec(_Section):
@@ -366,6 +367,7 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("episode", "touch_tolerance"): None,
     ("network", "weight_scale"): 1.0,
     ("network", "position_input_scale"): 1.0,
+    ("network", "heading_input"): "magnitude",
     ("episode", "fitness"): "waist",
     ("actuator", "output_map"): "range",
     ("physics", "merge_fixed_links"): False,

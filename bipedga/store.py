@@ -59,27 +59,33 @@ def _locked(exc: BaseException) -> bool:
     return "unable to lock file" in str(exc)
 
 
+#: The signals that stop a run cleanly (the CLI makes SIGTERM act as Ctrl-C).
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
 @contextmanager
 def _uninterrupted() -> Iterator[None]:
-    """Hold back Ctrl-C until the write inside is whole, then deliver it.
+    """Hold back Ctrl-C and SIGTERM until the write inside is whole, then deliver them.
 
     A KeyboardInterrupt raised in the middle of h5py calls would leave a generation half
-    written in memory and flush it at close. Only the main thread may set signal handlers.
+    written in memory. Only the main thread may set signal handlers.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     caught: list = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(frame))
+    previous = {s: signal.signal(s, lambda signum, frame: caught.append((signum, frame))) for s in _STOP_SIGNALS}
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
-        if caught:
-            if callable(previous):
-                previous(signal.SIGINT, caught[0])
-            elif previous == signal.SIG_DFL:
-                signal.raise_signal(signal.SIGINT)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        for signum, frame in caught[:1]:
+            handler = previous[signum]
+            if callable(handler):
+                handler(signum, frame)
+            elif handler == signal.SIG_DFL:
+                signal.raise_signal(signum)
 
 
 def _open(path: Path, kind: str | None, in_memory: bool = False) -> h5py.File:

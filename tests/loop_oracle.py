@@ -61,6 +61,7 @@ def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> Episo
     measure = ep.fitness
     feet_fitness = measure != "waist"
     pos_scale = spec.network.position_input_scale
+    mirrored_heading = spec.network.heading_input == "mirrored"
 
     state = world.read(record)
     x0 = state.position[0]
@@ -96,7 +97,11 @@ def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> Episo
             touch[0] = 1.0 if state.contact[0] else -1.0
             touch[1] = 1.0 if state.contact[1] else -1.0
             if global_sensing:
-                wo = min(abs(yaw - yaw0), max_yaw)
+                if mirrored_heading:  # the left leg's network (row 0) sees +yaw, a turn toward its side
+                    wo = min(max(yaw - yaw0, -max_yaw), max_yaw)
+                    wo = np.array([wo, -wo])
+                else:
+                    wo = min(abs(yaw - yaw0), max_yaw)
                 x = inputs.fill(scaled, touch, wo, (state.position[0] - x0) * pos_scale, (feet[:, 0] - feet0[:, 0]) * pos_scale)
             else:
                 x = inputs.fill(scaled, touch)

@@ -119,6 +119,23 @@ def test_compiled_loop_and_oracle_agree_under_disturbances(make_spec, random_gen
     assert not np.array_equal(quiet.trajectory["waist_position"][:pushed.steps], pushed.trajectory["waist_position"])
 
 
+def test_the_mirrored_heading_input_agrees_with_the_oracle_and_changes_what_the_legs_see(make_spec, random_genome,
+                                                                                         oracle_world):
+    """network.heading_input 'mirrored': WO signed, + toward each leg's own side. The compiled loop and
+    the oracle agree bit for bit, and random genomes (which veer) do not all act as with the magnitude."""
+    spec = make_spec(controller="global_sensing", episode={"steps": 300, "fitness": "rearmost"},
+                     network={"heading_input": "mirrored"})
+    paper = make_spec(controller="global_sensing", episode={"steps": 300, "fitness": "rearmost"})
+    differ = 0
+    for s in range(6):
+        g = random_genome("global_sensing", seed=s)
+        reference = loop_oracle.evaluate(spec, g, record=True, world=oracle_world)
+        assert_same_recording(episode.evaluate(spec, g, record=True), reference)
+        magnitude = episode.evaluate(paper, g, record=True)
+        differ += not np.array_equal(magnitude.trajectory["hidden"], reference.trajectory["hidden"][:magnitude.steps])
+    assert differ >= 3
+
+
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_compiled_loop_and_oracle_agree_on_legacy_values(random_genome, oracle_world, controller):
     """A stored run's spec (spec.LEGACY_VALUES: every contact point touches, the range output map,

@@ -61,17 +61,20 @@ def run_cli(exe: Path, *args: str, preexec_fn: Callable[[], None] | None = None)
                           env=_env(), preexec_fn=preexec_fn)
 
 
-def start_cli(exe: Path, *args: str, sigint: bool = False) -> subprocess.Popen:
+def start_cli(exe: Path, *args: str, sigint: bool = False, background: bool = False) -> subprocess.Popen:
     """`bipedga ...` in its own process group (so a signal to the group reaches it and its workers only).
 
     With `sigint`, SIGINT is restored to its default first: a shell that starts jobs in the
     background makes them ignore SIGINT, and an ignored signal stays ignored across exec.
+    With `background`, SIGINT is ignored, as in such a job.
     """
     def child() -> None:
         os.setpgrp()
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))  # the segfaulted worker leaves no core file
         if sigint:
             signal.signal(signal.SIGINT, signal.SIG_DFL)
+        if background:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     return subprocess.Popen([str(exe), *map(str, args)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=_env(), preexec_fn=child)  # noqa: PLW1509 (the test process starts no threads of its own)
@@ -302,16 +305,38 @@ def test_ctrl_c_stops_cleanly_and_the_run_resumes(tmp_path, bipedga_exe, spec_fi
     assert_identical_runs(reference, run_dir)
 
 
-def test_ctrl_c_during_a_write_is_held_back_until_the_write_is_whole():
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal
+def test_sigterm_stops_a_background_run_cleanly_and_it_resumes(tmp_path, bipedga_exe, spec_file, reference):
+    # Started as `bipedga evolve ... &` would be (SIGINT ignored, as start_cli leaves it), stopped
+    # with `kill PID`: the run must end as after Ctrl-C, interrupted and resumable.
+    run_dir = tmp_path / "run"
+    rep0 = run_dir / "replicate-00" / "evolution.h5"
+    proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir, "--workers", "2", background=True)
+    wait_until(proc, lambda: generations_complete(rep0) >= 2, "2 generations")
+    proc.send_signal(signal.SIGINT)  # ignored, as in a background job
+    time.sleep(0.1)
+    assert proc.poll() is None
+    proc.send_signal(signal.SIGTERM)
+    res = finish(proc)
+    fails(res, "interrupted", f"bipedga resume {run_dir}", code=130)
+    assert "KeyboardInterrupt" not in res.stderr and "leaked" not in res.stderr
+    statuses = [store.read_evolution(p).attrs["status"] for p in sorted(run_dir.glob("replicate-*/evolution.h5"))]
+    assert statuses[-1] == "interrupted" and set(statuses[:-1]) <= {"complete"}
+    res = run_cli(bipedga_exe, "resume", run_dir)
+    assert res.returncode == 0, res.stderr
+    assert_identical_runs(reference, run_dir)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_ctrl_c_or_sigterm_during_a_write_is_held_back_until_the_write_is_whole(signum):
+    previous = signal.signal(signum, signal.default_int_handler)  # as in a terminal, or as the CLI sets SIGTERM
     done = []
     try:
         with pytest.raises(KeyboardInterrupt), store._uninterrupted():
-            signal.raise_signal(signal.SIGINT)
+            signal.raise_signal(signum)
             done.append("the whole generation")
-        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        assert signal.getsignal(signum) is signal.default_int_handler
     finally:
-        signal.signal(signal.SIGINT, previous)
+        signal.signal(signum, previous)
     assert done == ["the whole generation"]
 
 
