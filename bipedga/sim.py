@@ -136,7 +136,10 @@ class World:
         pb.setPhysicsEngineParameter(fixedTimeStep=ph.time_step, numSolverIterations=ph.solver_iterations,
                                      deterministicOverlappingPairs=1, enableConeFriction=int(ph.cone_friction),
                                      physicsClientId=c)
-        pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution, physicsClientId=c)
+        # Bullet combines spinning friction as s_a * f_b + f_a * s_b; the body's links have lateral
+        # friction 1 and spinning friction 0, so a foot's contact gets the ground's value as it is.
+        pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution,
+                          spinningFriction=ph.spinning_friction, physicsClientId=c)
 
         # Implicit cylinders: true round feet (by default PyBullet turns a URDF cylinder into a
         # polygonal hull, which rolls in bumps and costs more per contact). Visual shapes are

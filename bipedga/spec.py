@@ -81,6 +81,7 @@ class PhysicsSpec(_Section):
     gravity: float = Field(9.8, ge=0, description="[L] Gravitational acceleration, ul/s^2.")
     friction: float = Field(1.0, ge=0, description="[U] Coulomb friction coefficient of ground and feet ('high', about 1 or more).")
     restitution: float = Field(0.0, ge=0, le=1, description="[U] Restitution of ground contacts (no bounce).")
+    spinning_friction: float = Field(0.0, ge=0, le=10, description="[U] Torsional friction of a foot on the ground (PyBullet's spinningFriction, set on the ground; a length, ul: the torque that resists a foot's turn about the contact normal, per unit of normal force). PyBullet's default, 0: a cylinder foot touches at one point in most steps, so only the other foot resists the stance foot's turn about the vertical, and a foot lying along its whole length would resist with about friction x length / 4 = 0.2.")
     linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default).")
     angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default).")
     solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default). Fewer are cheaper (10: the bare physics at 0.58 of this with merged legs) but leave friction unconverged: screen 2 evolved champions that slide 3-4.6 ul over 5000 steps with both feet down 99 % of the time at 10 and 20 iterations, and stand or fall at 50 (results/README.md).")
@@ -372,6 +373,7 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("actuator", "output_map"): "range",
     ("physics", "merge_fixed_links"): False,
     ("physics", "cone_friction"): True,
+    ("physics", "spinning_friction"): 0.0,
 }
 
 

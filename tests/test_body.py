@@ -419,3 +419,22 @@ def test_merged_and_separate_legs_put_the_feet_in_the_same_place(make_spec, seed
     np.testing.assert_allclose(feet[True][0][:, 2], spec.body.foot_radius, atol=1e-9)
     np.testing.assert_allclose(feet[True][1], feet[False][1], rtol=0, atol=1e-9)
     assert feet[True][2] == feet[False][2] == (True, True)
+
+
+def test_spinning_friction_holds_a_standing_biped_against_a_turn(world, make_spec):
+    """physics.spinning_friction is set on the ground (a kept world does not carry it to the next
+    episode) and is what resists a torque about the vertical: 20 units on the waist for 100 steps
+    turn the standing biped by over a radian at PyBullet's 0, and by almost nothing at 0.2."""
+    turned = {}
+    for spin in (0.0, 0.2, 0.0):
+        spec = make_spec(physics={"spinning_friction": spin})
+        world.build(spec, _built(spec, [0, 0, 0]))
+        c = world.client
+        assert pb.getDynamicsInfo(world.ground, -1, physicsClientId=c)[7] == spin
+        for _ in range(100):
+            pb.applyExternalTorque(world.robot, -1, [0, 0, 20.0], pb.WORLD_FRAME, physicsClientId=c)
+            pb.stepSimulation(physicsClientId=c)
+        yaw = pb.getEulerFromQuaternion(pb.getBasePositionAndOrientation(world.robot, physicsClientId=c)[1])[2]
+        turned.setdefault(spin, []).append(abs(yaw))
+    assert min(turned[0.0]) > 1.0 and turned[0.0][0] == turned[0.0][1]
+    assert turned[0.2][0] < 0.01
