@@ -220,6 +220,21 @@ def _check_layout(path: Path, f: h5py.File, kind: str) -> None:
 _IN_USE = "in use by another process (is a bipedga evolve still running on it?)"
 
 
+def _flock_directory(directory: Path, operation: int) -> int | None:
+    """flock(operation | LOCK_NB) on a directory: the fd holding the lock, or None if another process
+    holds a conflicting one. A file system without flock grants it (unguarded rather than not at all).
+    Raises OSError if the directory cannot be opened."""
+    fd = os.open(directory, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        fcntl.flock(fd, operation | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        return None
+    except OSError:
+        pass
+    return fd
+
+
 def _lock_directory(path: Path) -> int:
     """Take the lock on the directory of an evolution file that its writer holds, or raise; returns the lock's fd.
 
@@ -227,16 +242,11 @@ def _lock_directory(path: Path) -> int:
     the process however it ends, and spawned workers do not inherit it.
     """
     try:
-        fd = os.open(path.parent, os.O_RDONLY | os.O_DIRECTORY)
+        fd = _flock_directory(path.parent, fcntl.LOCK_EX)
     except OSError as exc:
         raise BipedgaError(f"{path.parent}: cannot open the replicate directory: {exc.strerror or exc}") from None
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        os.close(fd)
-        raise BipedgaError(f"{path}: {_IN_USE}") from None
-    except OSError:
-        pass  # a file system without flock: run unguarded rather than not at all
+    if fd is None:
+        raise BipedgaError(f"{path}: {_IN_USE}")
     return fd
 
 
@@ -248,17 +258,12 @@ def in_use(path: Path) -> bool:
     """
     path = Path(path)
     try:
-        fd = os.open(path.parent, os.O_RDONLY | os.O_DIRECTORY)
+        fd = _flock_directory(path.parent, fcntl.LOCK_SH)
     except OSError:
         return False
-    try:
-        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
-    except BlockingIOError:
+    if fd is None:
         return True
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
+    os.close(fd)
     try:
         h5py.File(path, "r").close()
     except OSError as exc:
