@@ -1,6 +1,7 @@
 """An independent stable-walker test (issue 13), written apart from bipedga.analysis on purpose.
 
     .venv/bin/python results/walker_check.py RUN_DIR_OR_CHAMPION.h5... [--steps 5000] [--csv OUT.csv]
+        [--set SECTION.FIELD=VALUE ...]   (re-run under a changed setting, e.g. episode.sensor_noise=0)
 
 Each champion (a run's replicate-*/best.h5, or a champion file) is re-run for --steps steps with
 its stored spec and classed. It is a walker when all of these hold:
@@ -20,6 +21,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from bipedga import episode
 from bipedga.spec import spec_from_text
@@ -73,11 +75,22 @@ def main() -> None:
     ap.add_argument("paths", nargs="+")
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--csv")
+    ap.add_argument("--set", action="append", default=[], metavar="SECTION.FIELD=VALUE",
+                    help="re-run every champion with this spec field changed (repeatable)")
     args = ap.parse_args()
+    changes: dict[str, dict] = {}
+    for item in args.set:
+        field, _, value = item.partition("=")
+        section, _, name = field.partition(".")
+        if not (section and name and value):
+            sys.exit(f"error: --set {item!r}: expected SECTION.FIELD=VALUE")
+        changes.setdefault(section, {})[name] = yaml.safe_load(value)
     rows = []
     for path in champions(args.paths):
         champ = read_champion(path, with_trajectory=False)
         spec = spec_from_text(champ.spec_text, source=str(path))
+        if changes:
+            spec = spec.with_overrides(**changes)
         r = episode.evaluate(spec, champ.genome, record=True, steps=args.steps)
         ok, facts = check(r.trajectory, r.stop_name, args.steps)
         rows.append({"champion": str(path), "fitness": champ.fitness, "walker": ok, **facts})
