@@ -1,0 +1,49 @@
+"""Every change of champion in a run, with what it bought and what it cost (issue 13, the late loss).
+
+    .venv/bin/python results/champion_changes.py RUN_DIR [--from 0] [--steps 5000]
+
+For each replicate: each generation whose champion differs from the one before, its 2000-step
+fitness gain, how many genes differ from the previous champion, and how its re-run of --steps steps
+ends by both walker tests (bipedga's outcome and results/walker_check.py). A new champion is only
+ever fitter inside the evaluation's 2000 steps; this shows whether it is also a walker after them.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+from walker_check import check  # this folder's independent test
+
+from bipedga import episode, store
+from bipedga import spec as spec_module
+from bipedga.sweep import outcome_of
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run_dir", type=Path)
+    ap.add_argument("--from", dest="first", type=int, default=0, help="first generation listed")
+    ap.add_argument("--steps", type=int, default=5000)
+    args = ap.parse_args()
+    spec = spec_module.spec_from_text((args.run_dir / "spec.yaml").read_text(), source=str(args.run_dir / "spec.yaml"))
+    print("replicate,generation,fitness,gain,genes_changed,outcome,rerun_distance,rerun_steps,stop,walker_check")
+    for path in sorted(args.run_dir.glob("replicate-*/evolution.h5")):
+        ev = store.read_evolution(path)
+        fit, genomes = np.asarray(ev.champion_fitness), np.asarray(ev.champion_genome)
+        changes = [g for g in range(len(fit)) if g == 0 or not np.array_equal(genomes[g], genomes[g - 1])]
+        for g in changes:
+            if g < args.first and g != changes[-1]:
+                continue
+            r = episode.evaluate(spec, genomes[g], record=True, steps=args.steps)
+            o = outcome_of(r)
+            ok, _ = check(r.trajectory, r.stop_name, args.steps)
+            gain = fit[g] - fit[g - 1] if g else float("nan")
+            genes = int((genomes[g] != genomes[g - 1]).sum()) if g else 0
+            print(f"{path.parent.name},{g},{fit[g]:.3f},{gain:.3f},{genes},{o['outcome']},{o['rerun_distance']:.2f},"
+                  f"{o['rerun_steps']},{o['stop_reason']},{'yes' if ok else 'no'}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
