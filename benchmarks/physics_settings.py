@@ -53,6 +53,10 @@ SETTINGS: dict[str, dict] = {
     "separate, 10 it": {"merge_fixed_links": False, "solver_iterations": 10, "cone_friction": True},
     "merged, 20 it": {"merge_fixed_links": True, "solver_iterations": 20, "cone_friction": True},
     "merged, 50 it": {"merge_fixed_links": True, "solver_iterations": 50, "cone_friction": True},
+    # The solver stops early once converged (PyBullet's solverResidualThreshold; its default is 1e-7).
+    "merged, 50 it, residual 1e-3": {"merge_fixed_links": True, "solver_iterations": 50, "solver_residual_threshold": 1e-3},
+    "merged, 50 it, residual 1e-2": {"merge_fixed_links": True, "solver_iterations": 50, "solver_residual_threshold": 1e-2},
+    "merged, 50 it, no cone": {"merge_fixed_links": True, "solver_iterations": 50, "cone_friction": False},
 }
 #: Gaits of the open-loop grid (A, B, f, phase) that walk all 2000 steps at tau_max 45.
 TIMING_GAITS = ((0.45, 0.2, 2.0, math.pi), (0.45, 0.1, 1.0, math.pi), (0.2, 0.05, 1.0, 0.0))

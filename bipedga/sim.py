@@ -132,10 +132,10 @@ class World:
             self._decorated = visual_ground
             self._removed = 0
         pb.setGravity(-ph.gravity * math.sin(slope), 0, -ph.gravity * math.cos(slope), physicsClientId=c)
-        # Cone friction is always set: a kept world would otherwise carry the last episode's setting.
+        # Every engine setting is set at every build: a kept world would otherwise carry the last episode's.
         pb.setPhysicsEngineParameter(fixedTimeStep=ph.time_step, numSolverIterations=ph.solver_iterations,
                                      deterministicOverlappingPairs=1, enableConeFriction=int(ph.cone_friction),
-                                     physicsClientId=c)
+                                     solverResidualThreshold=ph.solver_residual_threshold, physicsClientId=c)
         # Bullet combines spinning friction as s_a * f_b + f_a * s_b; the body's links have lateral
         # friction 1 and spinning friction 0, so a foot's contact gets the ground's value as it is.
         pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution,

@@ -85,6 +85,7 @@ class PhysicsSpec(_Section):
     linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default).")
     angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default).")
     solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default). Fewer are cheaper (10: the bare physics at 0.58 of this with merged legs) but leave friction unconverged: screen 2 evolved champions that slide 3-4.6 ul over 5000 steps with both feet down 99 % of the time at 10 and 20 iterations, and stand or fall at 50 (results/README.md).")
+    solver_residual_threshold: float = Field(1e-7, ge=0, le=1e6, description="[U] The constraint solver stops iterating early once its squared residual falls below this (PyBullet's solverResidualThreshold; its default). Larger values are cheaper only when they change the motion: on the existence walker 1e-2 saved about 10 % of the step and 1 saved 40 % but walked 2.9 instead of 9.8 ul; at 1e-2 results/decoupled's replicate-1 champion falls at step 1214 instead of walking 37.3 ul (README, Performance).")
     merge_fixed_links: bool = Field(True, description="[U] Each leg's knee socket, lower leg and foot (joined by fixed joints) are one link with their combined mass, centre of mass and inertia and all three collision shapes: the same rigid body, two links fewer for the solver. The foot's touch sensor reads that link's contacts, the foot's position is its cylinder's centre. false: three links, as runs stored before issue 14.")
     cone_friction: bool = Field(True, description="[U] PyBullet's implicit cone friction (true, its default); false: the cheaper pyramid approximation.")
 
@@ -374,6 +375,7 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("physics", "merge_fixed_links"): False,
     ("physics", "cone_friction"): True,
     ("physics", "spinning_friction"): 0.0,
+    ("physics", "solver_residual_threshold"): 1e-7,
 }
 
 

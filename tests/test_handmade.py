@@ -39,3 +39,16 @@ def test_the_existence_walker_file_holds_the_same_genome_and_the_default_spec():
 def test_genes_are_what_the_paper_s_ga_can_hold():
     g = handmade.existence_walker()
     assert g.shape == (60,) and np.all(np.abs(g) <= 1.0) and np.array_equal(g, np.round(g, 2))
+
+
+def test_solver_residual_threshold_is_set_at_every_build():
+    """physics.solver_residual_threshold reaches the engine (a loose one changes the walker's motion)
+    and is set again at every world build: an episode after one at a loose threshold, in the same kept
+    world, is bit for bit the episode of the default, PyBullet's 1e-7 (explicitly set, as before it was
+    a field: the stored existence walker replays)."""
+    genome = handmade.existence_walker()
+    default = episode.evaluate(Spec(), genome, steps=600)
+    loose = episode.evaluate(Spec().with_overrides(physics={"solver_residual_threshold": 1.0}), genome, steps=600)
+    again = episode.evaluate(Spec(), genome, steps=600)
+    assert loose.fitness != default.fitness
+    assert (again.fitness, again.steps, again.stop_reason) == (default.fitness, default.steps, default.stop_reason)

@@ -346,3 +346,26 @@ def test_first_walker_generation_is_the_first_stored_champion_that_walks(tmp_pat
     writer.set_status("complete")
     writer.close()
     assert first_walker_generation(path) == 3
+
+
+def test_a_sweep_started_before_a_field_was_added_resumes_and_a_changed_setting_does_not(tmp_path, bipedga_exe):
+    """A field added since a sweep started changes every point's hash; the stored point specs, read with
+    the field at its legacy value, are the same settings, so --resume goes on. A setting that really
+    changed is still refused, by name."""
+    path = _write(tmp_path, _with(rerun_steps=100))
+    out = tmp_path / "out"
+    assert run_cli(bipedga_exe, "sweep", path, "--out", out).returncode == 0
+    manifest = json.loads((out / "sweep.json").read_text())
+    for p in manifest["points"]:  # as the sweep's code wrote them before physics.solver_residual_threshold
+        p["spec_hash"] = "0123456789abcdef"
+        spec_file = out / p["name"] / "spec.yaml"
+        text = spec_file.read_text()
+        assert "solver_residual_threshold: 1.0e-07\n" in text
+        spec_file.write_text(text.replace("  solver_residual_threshold: 1.0e-07\n", ""))
+    (out / "sweep.json").write_text(json.dumps(manifest))
+    res = run_cli(bipedga_exe, "sweep", path, "--out", out, "--resume")
+    assert res.returncode == 0, res.stderr
+    spec_file = out / "actuator.max_torque=45" / "spec.yaml"
+    spec_file.write_text(spec_file.read_text().replace("steps: 50\n", "steps: 60\n"))
+    line = one_error_line(run_cli(bipedga_exe, "sweep", path, "--out", out, "--resume"))
+    assert "actuator.max_torque=45" in line and "episode.steps was 60, now 50" in line
