@@ -31,7 +31,8 @@ TRAJECTORY_FIELDS: dict[str, tuple[int, ...]] = {
 
 @dataclass
 class Disturbance:
-    """Optional perturbations for robustness tests; none of them is used during evolution."""
+    """Optional perturbations for robustness tests; none of them is used during evolution (the spec's own
+    episode.sensor_noise, a named option, is)."""
 
     pushes: dict[int, tuple[float, float, float]] = field(default_factory=dict)  # step -> force on the waist
     sensor_noise: float = 0.0  # std of Gaussian noise added to the scaled joint-angle sensors (not clipped, like them)
@@ -141,11 +142,15 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     # Disturbances, in the forms the loop takes. Noise is drawn here, all at once, for every step the
     # networks could drive: a Generator's normals come in the same stream whether drawn 6 at a time
     # or as one array, so each step sees what per-step draws would give it (unused rows change nothing).
+    # The spec's own noise (episode.sensor_noise) is part of its world: every episode under it has it.
+    rows = max(n_steps - ep.initial_command_steps, 0)
     noise = pushes = None
+    if ep.sensor_noise:
+        noise = np.random.default_rng(ep.sensor_noise_seed).normal(0.0, ep.sensor_noise, (rows, 6))
     if disturbance is not None:
         if disturbance.sensor_noise:
-            rows = max(n_steps - ep.initial_command_steps, 0)
-            noise = np.random.default_rng(disturbance.seed).normal(0.0, disturbance.sensor_noise, (rows, 6))
+            extra = np.random.default_rng(disturbance.seed).normal(0.0, disturbance.sensor_noise, (rows, 6))
+            noise = extra if noise is None else noise + extra
         kept = sorted((int(t), f) for t, f in disturbance.pushes.items()
                       if 0 <= t < n_steps and t == int(t))  # the steps `t in pushes` finds
         if kept:

@@ -100,6 +100,8 @@ class EpisodeSpec(_Section):
     airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop).")
     fitness: Literal["waist", "feet", "rear_foot", "rearmost"] = Field("rearmost", description="[U] Which point's forward travel along the initial heading (ul), at the end of the evaluation, is the paper's 'distance the biped travelled': 'rearmost' (default), the least of the waist's and both feet's travel, how far the whole biped got, so that no fall pays; 'waist', the waist's centre of mass (a forward fall pays about 3 ul, and walkers evolved to dive at the end); 'feet', the mean of the feet's centres (a backward fall that kicks the feet forward pays); 'rear_foot', the foot further back. Evidence: results/README.md.")
     touch_tolerance: float | None = Field(1e-3, ge=0, le=1, description="[U] A foot touches the ground when one of its contact points lies closer than this, ul. PyBullet also reports points up to its contact margin (about 0.02) apart, which would let a hopping foot read as touching and pass the airborne stop; null counts every reported point (runs stored before this field).")
+    sensor_noise: float = Field(0.0, ge=0, le=10, description="[U] Not in the paper (a named option, never a default): std of Gaussian noise added to every scaled joint-angle sensor at every step the networks drive, in every episode under this spec (evaluation, champion recording, replay; a robustness test's noise adds to it). One fixed stream (episode.sensor_noise_seed) for every genome, so an evaluation stays a deterministic function of the genome and selection sees a gait that survives perturbed sensing instead of one exact trajectory. 0: the paper's noise-free world.")
+    sensor_noise_seed: int = Field(0, ge=0, le=2**63 - 1, description="[U] Seed of episode.sensor_noise's stream (the same stream a robustness disturbance of that noise and seed draws).")
 
 
 class NetworkSpec(_Section):
@@ -376,6 +378,8 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("physics", "cone_friction"): True,
     ("physics", "spinning_friction"): 0.0,
     ("physics", "solver_residual_threshold"): 1e-7,
+    ("episode", "sensor_noise"): 0.0,
+    ("episode", "sensor_noise_seed"): 0,
 }
 
 

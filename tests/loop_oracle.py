@@ -48,6 +48,7 @@ def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> Episo
     slope = disturbance.slope if disturbance is not None else 0.0
     world.build(spec, build_urdf(spec.body, morph, tau, spec.physics.merge_fixed_links), visual_ground=on_step is not None, slope=slope)
     noise_rng = np.random.default_rng(disturbance.seed) if disturbance is not None and disturbance.sensor_noise else None
+    spec_noise_rng = np.random.default_rng(spec.episode.sensor_noise_seed) if spec.episode.sensor_noise else None  # the spec's own
     pushes = disturbance.pushes if disturbance is not None else {}
 
     lo, hi = ranges[:, 0], ranges[:, 1]
@@ -74,7 +75,7 @@ def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> Episo
     inputs = ctl.InputBuffer(arch, out=net.inputs)
     touch = np.zeros(2)
     scaled_buf, target_buf, velocity_buf = np.zeros(6), np.zeros(6), np.zeros(6)
-    noisy = noise_rng is not None
+    noisy = noise_rng is not None or spec_noise_rng is not None
     global_sensing = arch.uses_global_sensors
     n_initial = ep.initial_command_steps
     airborne_from = ep.airborne_check_from
@@ -93,7 +94,11 @@ def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> Episo
             scaled = np.multiply(angles, sense_gain, out=scaled_buf)
             scaled += sense_offset
             if noisy:
-                scaled = scaled + noise_rng.normal(0.0, disturbance.sensor_noise, 6)
+                row = spec_noise_rng.normal(0.0, ep.sensor_noise, 6) if spec_noise_rng is not None else None
+                if noise_rng is not None:
+                    extra = noise_rng.normal(0.0, disturbance.sensor_noise, 6)
+                    row = extra if row is None else row + extra
+                scaled = scaled + row
             touch[0] = 1.0 if state.contact[0] else -1.0
             touch[1] = 1.0 if state.contact[1] else -1.0
             if global_sensing:

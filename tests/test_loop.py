@@ -119,6 +119,26 @@ def test_compiled_loop_and_oracle_agree_under_disturbances(make_spec, random_gen
     assert not np.array_equal(quiet.trajectory["waist_position"][:pushed.steps], pushed.trajectory["waist_position"])
 
 
+def test_the_specs_own_sensor_noise_is_a_disturbance_in_every_episode_and_agrees_with_the_oracle(make_spec, random_genome,
+                                                                                                  oracle_world):
+    """episode.sensor_noise (a named option): every episode under the spec has it, the same stream as a
+    robustness disturbance of that noise and seed, a 5000-step re-run begins with the evaluation's
+    steps, a disturbance's noise adds to it, and the compiled loop and the oracle agree bit for bit."""
+    noisy = make_spec(episode={"steps": 250, "fitness": "rearmost", "sensor_noise": 0.05, "sensor_noise_seed": 9})
+    quiet = make_spec(episode={"steps": 250, "fitness": "rearmost"})
+    g = random_genome("decoupled", seed=4)
+    r = episode.evaluate(noisy, g, record=True)
+    assert_same_recording(r, episode.evaluate(quiet, g, record=True,
+                                              disturbance=episode.Disturbance(sensor_noise=0.05, seed=9)))
+    assert not np.array_equal(r.trajectory["motor_output"], episode.evaluate(quiet, g, record=True).trajectory["motor_output"][:r.steps])
+    assert_same_recording(r, loop_oracle.evaluate(noisy, g, record=True, world=oracle_world))
+    longer = episode.evaluate(noisy, g, record=True, steps=400)
+    assert np.array_equal(longer.trajectory["motor_output"][:r.steps], r.trajectory["motor_output"])
+    both = episode.Disturbance(pushes={60: (-800.0, 400.0, 0.0)}, sensor_noise=0.1, seed=3)
+    assert_same_recording(episode.evaluate(noisy, g, record=True, disturbance=both),
+                          loop_oracle.evaluate(noisy, g, record=True, world=oracle_world, disturbance=both))
+
+
 def test_the_mirrored_heading_input_agrees_with_the_oracle_and_changes_what_the_legs_see(make_spec, random_genome,
                                                                                          oracle_world):
     """network.heading_input 'mirrored': WO signed, + toward each leg's own side. The compiled loop and
