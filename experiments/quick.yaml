@@ -1,13 +1,13 @@
-# The demo: one decoupled replicate at the paper's population, 25 of its 300 generations (48 s
-# of evolution on 2 idle cores, 2287 evaluations). With the seed of experiments/decoupled.yaml this is
-# results/decoupled's replicate 0 (generation g of replicate r draws from (seed, r, g)), whose
-# champion first walks at generation 16 and, by generation 24, walks about 26 ul in 5000 steps.
+# The demo: one decoupled replicate at the paper's population, 31 of its 300 generations. With the
+# seed of experiments/decoupled.yaml this is results/decoupled's replicate 0 (generation g of
+# replicate r draws from (seed, r, g)), whose champion of generation 30 walks about 42 ul in 5000
+# steps (its champion of generations 16-29 walks 18.2 ul and falls at step 2347).
 # Everything not written here takes its default (see `bipedga validate experiments/quick.yaml`).
 name: quick
 controller: decoupled
 ga:
   population: 200
-  generations: 25
+  generations: 31
 run:
   seed: 2003
   replicates: 1

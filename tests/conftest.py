@@ -44,11 +44,12 @@ def make_spec() -> Callable[..., Spec]:
     """make_spec(controller=..., episode={...}, ...): a validated Spec, short episodes unless told otherwise."""
 
     def make(**sections) -> Spec:
-        # The actuator, the gene -> weight scale and the fitness point are pinned so that the hand-found
-        # genomes and hand-made weights of these tests keep their behaviour when a default is retuned
-        # (they were found at weight = gene and are scored at the waist); tests of today's defaults use Spec().
+        # The actuator, the gene -> weight scale, the fitness point and the feet's torsional friction are
+        # pinned so that the hand-found genomes and hand-made weights of these tests keep their behaviour
+        # when a default is retuned (they were found at weight = gene, scored at the waist, on feet
+        # without torsional friction); tests of today's defaults use Spec().
         data = {"name": "test", "episode": {"steps": 150, "fitness": "waist"}, "actuator": {"kp": 3.0, "max_torque": 30.0},
-                "network": {"weight_scale": 1.0},
+                "network": {"weight_scale": 1.0}, "physics": {"spinning_friction": 0.0},
                 "ga": {"population": 8, "generations": 3}, "run": {"replicates": 1, "workers": 0}}
         return parse_spec(deep_update(data, sections), source="test")
 
