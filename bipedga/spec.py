@@ -81,10 +81,11 @@ class PhysicsSpec(_Section):
     gravity: float = Field(9.8, ge=0, description="[L] Gravitational acceleration, ul/s^2.")
     friction: float = Field(1.0, ge=0, description="[U] Coulomb friction coefficient of ground and feet ('high', about 1 or more).")
     restitution: float = Field(0.0, ge=0, le=1, description="[U] Restitution of ground contacts (no bounce).")
-    spinning_friction: float = Field(0.0, ge=0, le=10, description="[U] Torsional friction of a foot on the ground (PyBullet's spinningFriction, set on the ground; a length, ul: the torque that resists a foot's turn about the contact normal, per unit of normal force). PyBullet's default, 0: a cylinder foot touches at one point in most steps, so only the other foot resists the stance foot's turn about the vertical, and a foot lying along its whole length would resist with about friction x length / 4 = 0.2.")
+    spinning_friction: float = Field(0.2, ge=0, le=10, description="[U] Torsional friction of a foot on the ground (PyBullet's spinningFriction, set on the ground; a length, ul: the torque that resists a foot's turn about the contact normal, per unit of normal force). 0.2 is a cylinder foot lying along its whole length (friction x length / 4 for a line contact of length 0.8). PyBullet's default, 0, lets a foot that touches at one point (most steps) pivot freely about the vertical. Chosen by screening (README, 'Which defaults are recovered'; results/README.md, screens 15, 15b, 16): at the paper's budget (decoupled, 6 replicates, 300 generations) at least 4 of 6 final champions walk 5000 steps at 0.2, 1 of 6 at 0, where 3 twist or fall after step 3800; global sensing with the paper's inputs walks at neither (0 of 6 at 60 generations).")
     linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default).")
     angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default).")
     solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default). Fewer are cheaper (10: the bare physics at 0.58 of this with merged legs) but leave friction unconverged: screen 2 evolved champions that slide 3-4.6 ul over 5000 steps with both feet down 99 % of the time at 10 and 20 iterations, and stand or fall at 50 (results/README.md).")
+    solver_residual_threshold: float = Field(1e-7, ge=0, le=1e6, description="[U] The constraint solver stops iterating early once its squared residual falls below this (PyBullet's solverResidualThreshold; its default). Larger values are cheaper only when they change the motion: on the existence walker 1e-2 saved about 10 % of the step and 1 saved 40 % but walked 2.9 instead of 9.8 ul; at 1e-2 results/decoupled's replicate-1 champion falls at step 1214 instead of walking 37.3 ul (README, Performance).")
     merge_fixed_links: bool = Field(True, description="[U] Each leg's knee socket, lower leg and foot (joined by fixed joints) are one link with their combined mass, centre of mass and inertia and all three collision shapes: the same rigid body, two links fewer for the solver. The foot's touch sensor reads that link's contacts, the foot's position is its cylinder's centre. false: three links, as runs stored before issue 14.")
     cone_friction: bool = Field(True, description="[U] PyBullet's implicit cone friction (true, its default); false: the cheaper pyramid approximation.")
 
@@ -99,6 +100,8 @@ class EpisodeSpec(_Section):
     airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop).")
     fitness: Literal["waist", "feet", "rear_foot", "rearmost"] = Field("rearmost", description="[U] Which point's forward travel along the initial heading (ul), at the end of the evaluation, is the paper's 'distance the biped travelled': 'rearmost' (default), the least of the waist's and both feet's travel, how far the whole biped got, so that no fall pays; 'waist', the waist's centre of mass (a forward fall pays about 3 ul, and walkers evolved to dive at the end); 'feet', the mean of the feet's centres (a backward fall that kicks the feet forward pays); 'rear_foot', the foot further back. Evidence: results/README.md.")
     touch_tolerance: float | None = Field(1e-3, ge=0, le=1, description="[U] A foot touches the ground when one of its contact points lies closer than this, ul. PyBullet also reports points up to its contact margin (about 0.02) apart, which would let a hopping foot read as touching and pass the airborne stop; null counts every reported point (runs stored before this field).")
+    sensor_noise: float = Field(0.0, ge=0, le=10, description="[U] Not in the paper (a named option, never a default): std of Gaussian noise added to every scaled joint-angle sensor at every step the networks drive, in every episode under this spec (evaluation, champion recording, replay; a robustness test's noise adds to it). One fixed stream (episode.sensor_noise_seed) for every genome, so an evaluation stays a deterministic function of the genome and selection sees a gait that survives perturbed sensing instead of one exact trajectory. 0: the paper's noise-free world.")
+    sensor_noise_seed: int = Field(0, ge=0, le=2**63 - 1, description="[U] Seed of episode.sensor_noise's stream (the same stream a robustness disturbance of that noise and seed draws).")
 
 
 class NetworkSpec(_Section):
@@ -374,6 +377,9 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("physics", "merge_fixed_links"): False,
     ("physics", "cone_friction"): True,
     ("physics", "spinning_friction"): 0.0,
+    ("physics", "solver_residual_threshold"): 1e-7,
+    ("episode", "sensor_noise"): 0.0,
+    ("episode", "sensor_noise_seed"): 0,
 }
 
 
