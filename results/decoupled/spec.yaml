@@ -1,4 +1,4 @@
-name: decoupled [actuator.max_torque=60]
+name: decoupled [physics.spinning_friction=0.2]
 controller: decoupled
 body:
   segment_length: 1.6
@@ -34,6 +34,7 @@ physics:
   gravity: 9.8
   friction: 1.0
   restitution: 0.0
+  spinning_friction: 0.2
   linear_damping: 0.04
   angular_damping: 0.04
   solver_iterations: 50
@@ -50,6 +51,7 @@ episode:
 network:
   weight_scale: 3.0
   position_input_scale: 1.0
+  heading_input: magnitude
 ga:
   population: 200
   generations: 300

@@ -1,4 +1,4 @@
-name: global_sensing [actuator.max_torque=60]
+name: global_sensing [physics.spinning_friction=0.2]
 controller: global_sensing
 body:
   segment_length: 1.6
@@ -34,6 +34,7 @@ physics:
   gravity: 9.8
   friction: 1.0
   restitution: 0.0
+  spinning_friction: 0.2
   linear_damping: 0.04
   angular_damping: 0.04
   solver_iterations: 50
