@@ -19,8 +19,8 @@ demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 31 generations)
 	$(BIN)/bipedga plot runs/quick --out runs/quick/figures
 	@echo
 	@echo "The champion of 31 generations at the paper's population (results/README.md, section 7),"
-	@echo "re-run for 5000 steps (2.5 times its evaluation) and filmed:"
-	$(BIN)/bipedga replay runs/quick/best.h5 --steps 5000 --video runs/quick/walker.mp4
+	@echo "re-run for 5000 steps (2.5 times its evaluation) and filmed at twice real time:"
+	$(BIN)/bipedga replay runs/quick/best.h5 --steps 5000 --video runs/quick/walker.mp4 --speed 2 --size 480x360
 	@echo "Figures: runs/quick/figures/   Video: runs/quick/walker.mp4"
 
 test: $(STAMP)  ## run the whole test suite
