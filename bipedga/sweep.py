@@ -46,7 +46,7 @@ from bipedga.evolve import (
 )
 from bipedga.executor import Executor, InlineExecutor
 from bipedga.limits import check_resources
-from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, with_legacy_fields, yaml_values
+from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, spec_from_text, yaml_values
 
 MAX_POINTS = 10_000  # a bigger grid is almost surely a typo (a list where a range was meant), not a screen
 MANIFEST = "sweep.json"
@@ -317,17 +317,15 @@ def _check_same_sweep(sweep: Sweep, out: Path, stored: dict) -> None:
         raise BipedgaError(f"{out}: cannot resume with a changed sweep (rerun_steps was {stored.get('rerun_steps')}, now {new['rerun_steps']})")
     for old, p, point in zip(stored["points"], new["points"], sweep.points):
         if old != p:
-            diff = "its settings changed"
-            if (out / p["name"] / "spec.yaml").is_file():
+            diff = None
+            stored_file = out / p["name"] / "spec.yaml"
+            if stored_file.is_file():
                 # A field added since the sweep started changes every hash; at its legacy value (the
-                # value the stored spec ran with) it changes nothing, and the sweep may go on.
-                stored_spec = parse_spec(with_legacy_fields(read_yaml_file(out / p["name"] / "spec.yaml", "spec")),
-                                         source=str(out / p["name"] / "spec.yaml"))
-                diff = spec_difference(stored_spec, point.spec)
+                # value the stored spec ran with, which spec_from_text fills in) it changes nothing.
+                diff = spec_difference(spec_from_text(stored_file.read_text(), source=str(stored_file)), point.spec)
                 if diff is None and old.get("replicates") == p["replicates"] and old.get("values") == p["values"]:
                     continue
-                diff = diff or "its settings changed"
-            raise BipedgaError(f"{out}: cannot resume with a changed spec at point {p['name']} ({diff}); "
+            raise BipedgaError(f"{out}: cannot resume with a changed spec at point {p['name']} ({diff or 'its settings changed'}); "
                                "resume with the sweep file it was started with")
 
 

@@ -14,20 +14,19 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-from walker_check import check  # this folder's independent test
+from champions_at import classed, run_spec  # this folder's re-run under both walker tests
 
-from bipedga import episode, store
-from bipedga import spec as spec_module
-from bipedga.sweep import outcome_of
+from bipedga import store
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run_dir", type=Path)
-    ap.add_argument("--from", dest="first", type=int, default=0, help="first generation listed")
+    ap.add_argument("--from", dest="first", type=int, default=0,
+                    help="first generation listed (each replicate's last champion is listed whatever its generation)")
     ap.add_argument("--steps", type=int, default=5000)
     args = ap.parse_args()
-    spec = spec_module.spec_from_text((args.run_dir / "spec.yaml").read_text(), source=str(args.run_dir / "spec.yaml"))
+    spec = run_spec(args.run_dir)
     print("replicate,generation,fitness,gain,genes_changed,outcome,rerun_distance,rerun_steps,stop,walker_check")
     for path in sorted(args.run_dir.glob("replicate-*/evolution.h5")):
         ev = store.read_evolution(path)
@@ -36,9 +35,7 @@ def main() -> None:
         for g in changes:
             if g < args.first and g != changes[-1]:
                 continue
-            r = episode.evaluate(spec, genomes[g], record=True, steps=args.steps)
-            o = outcome_of(r)
-            ok, _ = check(r.trajectory, r.stop_name, args.steps)
+            o, ok = classed(spec, genomes[g], args.steps)
             gain = fit[g] - fit[g - 1] if g else float("nan")
             genes = int((genomes[g] != genomes[g - 1]).sum()) if g else 0
             print(f"{path.parent.name},{g},{fit[g]:.3f},{gain:.3f},{genes},{o['outcome']},{o['rerun_distance']:.2f},"

@@ -20,21 +20,30 @@ from bipedga import spec as spec_module
 from bipedga.sweep import outcome_of
 
 
+def run_spec(run_dir: Path) -> spec_module.Spec:
+    """The spec a run directory was evolved under (fields it predates at their legacy values)."""
+    return spec_module.spec_from_text((run_dir / "spec.yaml").read_text(), source=str(run_dir / "spec.yaml"))
+
+
+def classed(spec: spec_module.Spec, genome, steps: int) -> tuple[dict, bool]:
+    """One re-run of `steps` steps classed by both tests: bipedga's outcome and walker_check's verdict."""
+    r = episode.evaluate(spec, genome, record=True, steps=steps)
+    ok, _ = check(r.trajectory, r.stop_name, steps)
+    return outcome_of(r), ok
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run_dir", type=Path)
     ap.add_argument("generation", type=int, help="0-based generation whose champion is classed")
     ap.add_argument("--steps", type=int, default=5000)
     args = ap.parse_args()
-    spec = spec_module.spec_from_text((args.run_dir / "spec.yaml").read_text(), source=str(args.run_dir / "spec.yaml"))
+    spec = run_spec(args.run_dir)
     print("replicate,generation,fitness,outcome,rerun_distance,rerun_steps,stop,touchdowns,alternations,walker_check")
     for path in sorted(args.run_dir.glob("replicate-*/evolution.h5")):
         ev = store.read_evolution(path)
         g = min(args.generation, len(ev.champion_fitness) - 1)
-        genome = ev.champion_genome[g]
-        r = episode.evaluate(spec, genome, record=True, steps=args.steps)  # one re-run for both tests
-        o = outcome_of(r)
-        ok, _ = check(r.trajectory, r.stop_name, args.steps)
+        o, ok = classed(spec, ev.champion_genome[g], args.steps)
         print(f"{path.parent.name},{g},{ev.champion_fitness[g]:.3f},{o['outcome']},{o['rerun_distance']:.2f},"
               f"{o['rerun_steps']},{o['stop_reason']},{o['touchdowns_left']}/{o['touchdowns_right']},{o['alternations']},"
               f"{'yes' if ok else 'no'}", flush=True)
