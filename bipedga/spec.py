@@ -413,10 +413,11 @@ def reference_table() -> str:
     def show(v: Any) -> str:
         if isinstance(v, Enum):
             v = v.value
+        # six significant digits, not six decimals: a tolerance of 1e-7 must not print as 0.0
         if isinstance(v, tuple):
-            v = [round(x, 6) if isinstance(x, float) else x for x in v]
+            v = [float(f"{x:.6g}") if isinstance(x, float) else x for x in v]
         if isinstance(v, float):
-            v = round(v, 6)
+            v = float(f"{v:.6g}")
         return f"`{json.dumps(v)}`"
 
     spec = Spec()

@@ -243,3 +243,13 @@ def test_readme_spec_reference_is_the_generated_table():
 
     readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
     assert reference_table() in readme
+
+
+def test_reference_table_keeps_small_defaults():
+    """A default far below 1e-6 (the solver's residual threshold, 1e-7) prints as itself, not as 0.0,
+    and π/7 still prints to six significant digits."""
+    from bipedga.spec import reference_table
+
+    rows = {line.split(" | ")[0].strip("| `"): line.split(" | ")[1] for line in reference_table().splitlines()[2:]}
+    assert rows["physics.solver_residual_threshold"] == "`1e-07`"
+    assert rows["body.hip_pitch_range"] == "`[-0.448799, 0.448799]`"
