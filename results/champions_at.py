@@ -1,6 +1,6 @@
 """Class each replicate's champion of one generation by both walker tests (issue 13).
 
-    .venv/bin/python results/champions_at.py RUN_DIR GENERATION [--steps 5000]
+    .venv/bin/python results/champions_at.py RUN_DIR GENERATION [--steps 5000] [--set SECTION.FIELD=VALUE ...]
 
 A run extended from G to 300 generations is, generation for generation, the same run as one that
 stopped at G (replicate r's generation g draws from (seed, r, g)), so the champion of generation
@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from walker_check import check  # this folder's independent test
+from walker_check import check, parse_sets  # this folder's independent test
 
 from bipedga import episode, store
 from bipedga import spec as spec_module
@@ -37,8 +37,13 @@ def main() -> None:
     ap.add_argument("run_dir", type=Path)
     ap.add_argument("generation", type=int, help="0-based generation whose champion is classed")
     ap.add_argument("--steps", type=int, default=5000)
+    ap.add_argument("--set", action="append", default=[], metavar="SECTION.FIELD=VALUE",
+                    help="re-run every champion with this spec field changed (repeatable)")
     args = ap.parse_args()
     spec = run_spec(args.run_dir)
+    changes = parse_sets(args.set)
+    if changes:
+        spec = spec.with_overrides(**changes)
     print("replicate,generation,fitness,outcome,rerun_distance,rerun_steps,stop,touchdowns,alternations,walker_check")
     for path in sorted(args.run_dir.glob("replicate-*/evolution.h5")):
         ev = store.read_evolution(path)

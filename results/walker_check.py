@@ -63,6 +63,18 @@ def check(traj: dict[str, np.ndarray], stop: str, steps: int) -> tuple[bool, dic
     return bool(ok), facts
 
 
+def parse_sets(items: list[str]) -> dict[str, dict]:
+    """--set SECTION.FIELD=VALUE options as Spec.with_overrides keyword arguments."""
+    changes: dict[str, dict] = {}
+    for item in items:
+        field, _, value = item.partition("=")
+        section, _, name = field.partition(".")
+        if not (section and name and value):
+            sys.exit(f"error: --set {item!r}: expected SECTION.FIELD=VALUE")
+        changes.setdefault(section, {})[name] = yaml.safe_load(value)
+    return changes
+
+
 def champions(paths: list[str]) -> list[Path]:
     out = []
     for p in map(Path, paths):
@@ -78,13 +90,7 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], metavar="SECTION.FIELD=VALUE",
                     help="re-run every champion with this spec field changed (repeatable)")
     args = ap.parse_args()
-    changes: dict[str, dict] = {}
-    for item in args.set:
-        field, _, value = item.partition("=")
-        section, _, name = field.partition(".")
-        if not (section and name and value):
-            sys.exit(f"error: --set {item!r}: expected SECTION.FIELD=VALUE")
-        changes.setdefault(section, {})[name] = yaml.safe_load(value)
+    changes = parse_sets(args.set)
     rows = []
     for path in champions(args.paths):
         champ = read_champion(path, with_trajectory=False)
