@@ -57,6 +57,8 @@ SETTINGS: dict[str, dict] = {
     "merged, 50 it, residual 1e-3": {"merge_fixed_links": True, "solver_iterations": 50, "solver_residual_threshold": 1e-3},
     "merged, 50 it, residual 1e-2": {"merge_fixed_links": True, "solver_iterations": 50, "solver_residual_threshold": 1e-2},
     "merged, 50 it, no cone": {"merge_fixed_links": True, "solver_iterations": 50, "cone_friction": False},
+    "merged, MLCP PGS": {"merge_fixed_links": True, "solver_iterations": 50, "constraint_solver": "mlcp_pgs"},
+    "merged, MLCP Dantzig": {"merge_fixed_links": True, "solver_iterations": 50, "constraint_solver": "mlcp_dantzig"},
 }
 #: Gaits of the open-loop grid (A, B, f, phase) that walk all 2000 steps at tau_max 45.
 TIMING_GAITS = ((0.45, 0.2, 2.0, math.pi), (0.45, 0.1, 1.0, math.pi), (0.2, 0.05, 1.0, 0.0))

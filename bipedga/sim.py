@@ -7,6 +7,7 @@ every cache and breaks bit-for-bit determinism.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import math
 import os
@@ -18,35 +19,43 @@ from pathlib import Path
 
 import numpy as np
 
+_LIBC = ctypes.CDLL(None)
 
-def _import_pybullet_quietly():
-    """Import pybullet without its C-level 'pybullet build time' banner on stderr (one per worker)."""
+
+@contextlib.contextmanager
+def _silenced(fd: int):
+    """Discard what C code writes to file descriptor `fd` meanwhile (PyBullet prints with printf,
+    past Python's sys.stdout and sys.stderr)."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (AttributeError, OSError, ValueError):
+            pass
     try:
-        fd = sys.stderr.fileno()
-    except (AttributeError, OSError, ValueError):
-        import pybullet
-
-        return pybullet
-    sys.stderr.flush()
-    saved, devnull = os.dup(fd), os.open(os.devnull, os.O_WRONLY)
+        saved = os.dup(fd)
+    except OSError:  # no such descriptor: nothing to silence
+        yield
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
     try:
         os.dup2(devnull, fd)
-        import pybullet
-
-        ctypes.CDLL(None).fflush(None)  # in case C's stdio buffered the banner
+        yield
+        _LIBC.fflush(None)  # in case C's stdio buffered it
     finally:
         os.dup2(saved, fd)
         os.close(saved)
         os.close(devnull)
-    return pybullet
 
 
-pb = _import_pybullet_quietly()
+with _silenced(2):  # its 'pybullet build time' banner on stderr, once per worker
+    import pybullet as pb
 
 from bipedga.body import FOOT_LINKS, JOINT_NAMES, foot_drop, start_height  # noqa: E402 - after pybullet, imported quietly above
 from bipedga.errors import BipedgaError  # noqa: E402
 from bipedga.spec import Spec  # noqa: E402
 
+CONSTRAINT_SOLVERS = {"si": pb.CONSTRAINT_SOLVER_LCP_SI, "mlcp_pgs": pb.CONSTRAINT_SOLVER_LCP_PGS,
+                      "mlcp_dantzig": pb.CONSTRAINT_SOLVER_LCP_DANTZIG}  # physics.constraint_solver
 URDF_FILES_KEPT = 64  # bodies whose URDF file a world keeps
 # A removed body leaves about 11 KB behind in PyBullet, freed only by resetSimulation: every
 # this many builds the world is reset and its plane made anew (measured: 6000 builds add 65 MB
@@ -136,6 +145,9 @@ class World:
         pb.setPhysicsEngineParameter(fixedTimeStep=ph.time_step, numSolverIterations=ph.solver_iterations,
                                      deterministicOverlappingPairs=1, enableConeFriction=int(ph.cone_friction),
                                      solverResidualThreshold=ph.solver_residual_threshold, physicsClientId=c)
+        # A reset returns the engine to its default solver; a switch prints two lines on stdout.
+        with _silenced(1):
+            pb.setPhysicsEngineParameter(constraintSolverType=CONSTRAINT_SOLVERS[ph.constraint_solver], physicsClientId=c)
         # Bullet combines spinning friction as s_a * f_b + f_a * s_b; the body's links have lateral
         # friction 1 and spinning friction 0, so a foot's contact gets the ground's value as it is.
         pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution,

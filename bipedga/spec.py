@@ -88,6 +88,7 @@ class PhysicsSpec(_Section):
     solver_residual_threshold: float = Field(1e-7, ge=0, le=1e6, description="[U] The constraint solver stops iterating early once its squared residual falls below this (PyBullet's solverResidualThreshold; its default). Larger values are cheaper only when they change the motion: on the existence walker 1e-2 saved about 10 % of the step and 1 saved 40 % but walked 2.9 instead of 9.8 ul; at 1e-2 results/decoupled's replicate-1 champion falls at step 1214 instead of walking 37.3 ul (README, Performance).")
     merge_fixed_links: bool = Field(True, description="[U] Each leg's knee socket, lower leg and foot (joined by fixed joints) are one link with their combined mass, centre of mass and inertia and all three collision shapes: the same rigid body, two links fewer for the solver. The foot's touch sensor reads that link's contacts, the foot's position is its cylinder's centre. false: three links, as runs stored before issue 14.")
     cone_friction: bool = Field(True, description="[U] PyBullet's implicit cone friction (true, its default); false: the cheaper pyramid approximation.")
+    constraint_solver: Literal["si", "mlcp_pgs", "mlcp_dantzig"] = Field("si", description="[U] PyBullet's constraint solver (constraintSolverType): 'si', its default sequential-impulse multibody solver (solver_iterations sweeps); 'mlcp_pgs' and 'mlcp_dantzig', its mixed-LCP solvers (projected Gauss-Seidel; Dantzig's direct pivoting). Both MLCP solvers cost about 0.6 of 'si' per step on this body but move it differently: the existence walker walks 9.7 (PGS) and 2.9 ul (Dantzig) instead of 7.0 in 2000 steps, and results/decoupled's four walkers stop under both (benchmarks/solver_types.py; README, Performance).")
 
 
 class EpisodeSpec(_Section):
@@ -378,6 +379,7 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("physics", "cone_friction"): True,
     ("physics", "spinning_friction"): 0.0,
     ("physics", "solver_residual_threshold"): 1e-7,
+    ("physics", "constraint_solver"): "si",
     ("episode", "sensor_noise"): 0.0,
     ("episode", "sensor_noise_seed"): 0,
 }

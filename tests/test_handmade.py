@@ -42,6 +42,23 @@ def test_genes_are_what_the_paper_s_ga_can_hold():
     assert g.shape == (60,) and np.all(np.abs(g) <= 1.0) and np.array_equal(g, np.round(g, 2))
 
 
+def test_constraint_solver_is_set_at_every_build_silently(capfd, monkeypatch):
+    """physics.constraint_solver reaches the engine (an MLCP solver moves the walker differently), a
+    kept world that switches solvers gives each episode bit for bit as a fresh process would (the
+    engine's default solver comes back after a reset, so it is set at every build), and PyBullet's
+    'switched solver' lines never reach the terminal."""
+    from bipedga import sim
+
+    monkeypatch.setattr(sim, "RESET_EVERY", 1)  # a reset between most of these builds
+    genome = handmade.existence_walker()
+    si, pgs = Spec(), Spec().with_overrides(physics={"constraint_solver": "mlcp_pgs"})
+    runs = [episode.evaluate(spec, genome, steps=400) for spec in (si, pgs, si, pgs, pgs, pgs)]
+    outcomes = [(r.fitness, r.steps, r.stop_reason) for r in runs]
+    assert outcomes[0] != outcomes[1]
+    assert outcomes[2] == outcomes[0] and outcomes[3] == outcomes[4] == outcomes[5] == outcomes[1]
+    assert "solver" not in "".join(capfd.readouterr())
+
+
 def test_solver_residual_threshold_is_set_at_every_build():
     """physics.solver_residual_threshold reaches the engine (a loose one changes the walker's motion)
     and is set again at every world build: an episode after one at a loose threshold, in the same kept
