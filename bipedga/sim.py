@@ -88,6 +88,7 @@ class World:
         self.ground = -1
         self._decorated = False
         self._removed = 0  # bodies removed since the last reset
+        self._solver = "si"  # the engine's constraint solver: its default, at connect and after every reset
         self._forces = [0.0] * 6  # the torque ceilings last sent, reused while unchanged
         self._native: int | None = None  # C API handle, not looked up yet
         self.touch_tolerance = math.inf  # set from the spec by build()
@@ -131,6 +132,7 @@ class World:
             self._removed += 1
         else:
             pb.resetSimulation(physicsClientId=c)
+            self._solver = "si"
             plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
             visual = -1
             if visual_ground:
@@ -145,9 +147,10 @@ class World:
         pb.setPhysicsEngineParameter(fixedTimeStep=ph.time_step, numSolverIterations=ph.solver_iterations,
                                      deterministicOverlappingPairs=1, enableConeFriction=int(ph.cone_friction),
                                      solverResidualThreshold=ph.solver_residual_threshold, physicsClientId=c)
-        # A reset returns the engine to its default solver; a switch prints two lines on stdout.
-        with _silenced(1):
-            pb.setPhysicsEngineParameter(constraintSolverType=CONSTRAINT_SOLVERS[ph.constraint_solver], physicsClientId=c)
+        if ph.constraint_solver != self._solver:  # a switch prints two lines on stdout
+            with _silenced(1):
+                pb.setPhysicsEngineParameter(constraintSolverType=CONSTRAINT_SOLVERS[ph.constraint_solver], physicsClientId=c)
+            self._solver = ph.constraint_solver
         # Bullet combines spinning friction as s_a * f_b + f_a * s_b; the body's links have lateral
         # friction 1 and spinning friction 0, so a foot's contact gets the ground's value as it is.
         pb.changeDynamics(self.ground, -1, lateralFriction=ph.friction, restitution=ph.restitution,

@@ -44,8 +44,8 @@ def test_genes_are_what_the_paper_s_ga_can_hold():
 
 def test_constraint_solver_is_set_at_every_build_silently(capfd, monkeypatch):
     """physics.constraint_solver reaches the engine (an MLCP solver moves the walker differently), a
-    kept world that switches solvers gives each episode bit for bit as a fresh process would (the
-    engine's default solver comes back after a reset, so it is set at every build), and PyBullet's
+    kept world that switches solvers gives each episode bit for bit as a fresh process would (a
+    reset brings back the engine's default solver, which the world must know), and PyBullet's
     'switched solver' lines never reach the terminal."""
     from bipedga import sim
 
