@@ -12,20 +12,13 @@ A gait that stops once an input leaves the evaluation's range has learnt the ran
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 import numpy as np
+from walker_check import champions  # this folder's
 
 from bipedga import episode
 from bipedga.spec import spec_from_text
 from bipedga.store import read_champion
-
-
-def champions(paths: list[str]) -> list[Path]:
-    out = []
-    for p in map(Path, paths):
-        out += sorted(p.glob("**/replicate-*/best.h5")) if p.is_dir() else [p]
-    return out
 
 
 def main() -> None:

@@ -76,9 +76,11 @@ def parse_sets(items: list[str]) -> dict[str, dict]:
 
 
 def champions(paths: list[str]) -> list[Path]:
+    """Champion files: each path's replicate-*/best.h5 at any depth (a run, a sweep point or a
+    whole sweep), or the path itself when it is a file."""
     out = []
     for p in map(Path, paths):
-        out += sorted(p.glob("replicate-*/best.h5")) if p.is_dir() else [p]
+        out += sorted(p.glob("**/replicate-*/best.h5")) if p.is_dir() else [p]
     return out
 
 
