@@ -146,6 +146,17 @@ EXECUTION_FIELDS = frozenset({"run.workers", "run.executor", "run.scheduler", "r
 EXTENSIBLE_FIELDS = frozenset({"ga.generations", "run.replicates"})
 
 
+def generation_world(spec: Spec, generation: int) -> Spec:
+    """The spec generation `generation` is evaluated under: the spec itself, or with
+    episode.sensor_noise_redraw its generation's own noise stream (seed sensor_noise_seed + g,
+    redraw off: the world a champion of that generation was scored in, which its file holds)."""
+    ep = spec.episode
+    if not ep.sensor_noise_redraw:
+        return spec
+    seed = (ep.sensor_noise_seed + generation) % 2**63
+    return spec.with_overrides(episode={"sensor_noise_seed": seed, "sensor_noise_redraw": False})
+
+
 def _flat(spec: Spec) -> dict[str, object]:
     out: dict[str, object] = {}
     for key, value in spec.model_dump(mode="json").items():
@@ -225,14 +236,16 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
         else:
             genomes = fitness = steps = reasons = champ_genome = None
         best_traj: dict | None = None  # the current champion's trajectory, once recorded
+        redraw = spec.episode.sensor_noise_redraw
 
         def start(g: int, genomes: np.ndarray | None, fitness: np.ndarray | None, steps: np.ndarray | None,
                   reasons: np.ndarray | None):
             """Breed generation g from generation g-1 and send its new genomes to the workers."""
             rng = ga.generation_rng(spec.run.seed, replicate, g)
+            world = generation_world(spec, g)
             if g == 0:
                 first = ga.initial_population(rng, gas, length)
-                return first, None, submit_population(spec, first, executor, None)
+                return first, None, submit_population(world, first, executor, None)
             # Only a new genome fitter than the current champion can replace it: the champion is
             # kept, first in the next generation, and ranking is stable, so a tie leaves it champion.
             # A new genome's episode is guessed to last as long as its longer-lived parent's; copies
@@ -240,6 +253,9 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             best = float(fitness[ga.rank(fitness)[0]])
             off = ga.next_generation(rng, genomes, fitness, gas)
             guess = steps[off.parents].max(axis=1)
+            if redraw:  # a new noise stream: the kept genomes' fitness came from another, so score all again
+                guess = np.concatenate([steps[off.kept], guess])
+                return off.genomes, None, submit_population(world, off.genomes, executor, None, guess)
             known = {genomes[k].tobytes(): (fitness[k], steps[k], reasons[k]) for k in off.kept}
             return off.genomes, off.kept, submit_population(spec, off.new, executor, best, guess, known)
 
@@ -262,7 +278,8 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             # A resumed run has not recorded its current champion yet; "all" needs its trajectory,
             # but best.h5 already holds that champion, found in an earlier generation.
             need = changed or (mode == "all" and best_traj is None)
-            recording = executor.submit(_record_packed, [(spec, genomes[champ])]) if need and champ not in found else None
+            world = generation_world(spec, g)
+            recording = executor.submit(_record_packed, [(world, genomes[champ])]) if need and champ not in found else None
             # The next generation depends only on this one's genomes and fitness: its evaluations start
             # now, so the workers are busy while this generation's champion is recorded and it is written.
             nxt = start(g + 1, genomes, fitness, steps, reasons) if g + 1 < gas.generations else None
@@ -273,7 +290,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                     result = episode.check_rerun(recording.result()[0], fitness[champ], steps[champ], reasons[champ])
                 best_traj = result.trajectory
                 if changed:
-                    store.write_champion(rep_dir / "best.h5", _champion_file(spec, replicate, g, genomes[champ], result))
+                    store.write_champion(rep_dir / "best.h5", _champion_file(world, replicate, g, genomes[champ], result))
             traj = best_traj if mode == "all" or (mode == "changed" and changed) else None
             champ_genome = genomes[champ].copy()
             writer.append(g, genomes, fitness, steps, reasons, champ, traj)

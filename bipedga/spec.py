@@ -103,6 +103,13 @@ class EpisodeSpec(_Section):
     touch_tolerance: float | None = Field(1e-3, ge=0, le=1, description="[U] A foot touches the ground when one of its contact points lies closer than this, ul. PyBullet also reports points up to its contact margin (about 0.02) apart, which would let a hopping foot read as touching and pass the airborne stop; null counts every reported point (runs stored before this field).")
     sensor_noise: float = Field(0.0, ge=0, le=10, description="[U] Not in the paper (a named option, never a default): std of Gaussian noise added to every scaled joint-angle sensor at every step the networks drive, in every episode under this spec (evaluation, champion recording, replay; a robustness test's noise adds to it). One fixed stream (episode.sensor_noise_seed) for every genome, so an evaluation stays a deterministic function of the genome and selection sees a gait that survives perturbed sensing instead of one exact trajectory. 0: the paper's noise-free world.")
     sensor_noise_seed: int = Field(0, ge=0, le=2**63 - 1, description="[U] Seed of episode.sensor_noise's stream (the same stream a robustness disturbance of that noise and seed draws).")
+    sensor_noise_redraw: bool = Field(False, description="[U] Not in the paper (a named option, never a default; needs episode.sensor_noise): generation g of the GA evaluates in stream sensor_noise_seed + g, a new draw each generation, and re-evaluates its kept genomes in it too (a change to the paper's GA, which keeps their fitness), so that selection sees the noise's distribution rather than one draw. A champion file holds the spec of the stream it was scored in (its seed, redraw off), so it replays its fitness.")
+
+    @model_validator(mode="after")
+    def _redraw_needs_noise(self) -> EpisodeSpec:
+        if self.sensor_noise_redraw and not self.sensor_noise:
+            raise ValueError("sensor_noise_redraw needs sensor_noise above 0 (there is no stream to redraw)")
+        return self
 
 
 class NetworkSpec(_Section):
@@ -382,6 +389,7 @@ LEGACY_VALUES: dict[tuple[str, str], Any] = {
     ("physics", "constraint_solver"): "si",
     ("episode", "sensor_noise"): 0.0,
     ("episode", "sensor_noise_seed"): 0,
+    ("episode", "sensor_noise_redraw"): False,
 }
 
 

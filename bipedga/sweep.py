@@ -485,8 +485,11 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
         if resume and saved.is_file():
             data = _read_json(saved, "re-run outcome")
         else:
-            genome = store.read_champion(rep_dir / "best.h5", with_trajectory=False).genome
-            pending = shared.submit(rerun_outcome, [(p.spec, genome, sweep.rerun_steps)])
+            champ = store.read_champion(rep_dir / "best.h5", with_trajectory=False)
+            # Re-run in the world the champion was scored in (its file's spec: under
+            # episode.sensor_noise_redraw, its generation's noise stream; otherwise the point's spec).
+            world = spec_from_text(champ.spec_text, source=str(rep_dir / "best.h5"))
+            pending = shared.submit(rerun_outcome, [(world, champ.genome, sweep.rerun_steps)])
             first = first_walker_generation(rep_dir / "evolution.h5")  # while the worker re-runs
             data = dict(pending.result()[0], best_fitness=summary.best_fitness, first_walker_generation=first)
             _write_json(saved, data)

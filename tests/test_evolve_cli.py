@@ -21,7 +21,7 @@ import typer.main
 import bipedga
 from bipedga import episode, store
 from bipedga.cli import app
-from bipedga.evolve import evaluate_population, evolve, prepare_run_dir, submit_population
+from bipedga.evolve import evaluate_population, evolve, generation_world, prepare_run_dir, submit_population
 from bipedga.executor import InlineExecutor, LocalExecutor
 from bipedga.spec import load_spec, spec_from_text
 
@@ -333,6 +333,38 @@ def test_new_champions_are_recorded_where_they_were_evaluated(tmp_path, make_spe
         again = episode.record_champion(spec, ev.champion_genome[g])
         stored = store.read_trajectory(ev.path, g)
         assert all(np.array_equal(stored[k], again.trajectory[k]) for k in stored)
+
+
+def test_noise_redraw_scores_each_generation_kept_genomes_too_in_its_own_stream(tmp_path, make_spec):
+    """episode.sensor_noise_redraw: generation g's every genome, kept ones included, is scored in stream
+    seed + g; the champion file holds that stream, so it replays its fitness; resuming changes nothing."""
+    spec = make_spec(episode={"steps": 150, "sensor_noise": 0.05, "sensor_noise_seed": 4, "sensor_noise_redraw": True},
+                     ga={"population": 8, "generations": 4})
+    prepare_run_dir(tmp_path / "run", spec)
+    evolve(spec, tmp_path / "run", InlineExecutor())
+    ev = store.read_evolution(tmp_path / "run" / "replicate-00" / "evolution.h5")
+    rescored_differently = 0
+    for g in range(4):
+        world = generation_world(spec, g)
+        assert (world.episode.sensor_noise_seed, world.episode.sensor_noise_redraw) == (4 + g, False)
+        again = evaluate_population(world, ev.genomes[g], InlineExecutor())
+        assert np.array_equal(again[:, 0], ev.fitness[g])
+        if g:  # a genome kept from generation g-1 was scored again, in the new stream
+            old = {ev.genomes[g - 1][i].tobytes(): ev.fitness[g - 1][i] for i in range(8)}
+            rescored_differently += sum(old[k.tobytes()] != f for k, f in zip(ev.genomes[g], ev.fitness[g]) if k.tobytes() in old)
+    assert rescored_differently > 0
+    champ = store.read_champion(tmp_path / "run" / "best.h5", with_trajectory=False)
+    world = spec_from_text(champ.spec_text)
+    assert world.episode.sensor_noise_seed == 4 + champ.generation and not world.episode.sensor_noise_redraw
+    assert episode.evaluate(world, champ.genome).fitness == champ.fitness
+    # Two generations, then resumed to four: the same run.
+    short = spec.with_overrides(ga={"generations": 2})
+    prepare_run_dir(tmp_path / "short", short)
+    evolve(short, tmp_path / "short", InlineExecutor())
+    prepare_run_dir(tmp_path / "short", spec, resume=True)
+    evolve(spec, tmp_path / "short", InlineExecutor(), resume=True)
+    resumed = store.read_evolution(tmp_path / "short" / "replicate-00" / "evolution.h5")
+    assert np.array_equal(resumed.fitness, ev.fitness) and np.array_equal(resumed.genomes, ev.genomes)
 
 
 # -- refusals -----------------------------------------------------------------------

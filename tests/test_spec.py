@@ -80,6 +80,7 @@ def test_out_of_range_values_are_refused_by_path(data, path):
     ({"body": {"radius_range": [-0.1, 0.1]}}, ("body", "radius_range")),
     ({"body": {"knee_height": 0.3}}, ("body", "knee_height")),
     ({"ga": {"keep_fraction": 0.6, "crossover_fraction": 0.4}}, ("ga", "keep_fraction + crossover_fraction")),
+    ({"episode": {"sensor_noise_redraw": True}}, ("episode", "sensor_noise_redraw", "sensor_noise above 0")),
 ])
 def test_cross_field_rules_name_their_section_and_fields(data, words):
     msg = _error(data)
