@@ -55,7 +55,7 @@ def condition_from_runs(name: str, run_dir: Path, runs: list[ReplicateRun]) -> C
 
 
 def load_condition(run_dir: Path, steps: int = 5000, progress=None) -> Condition:
-    runs = load_run(run_dir, steps=steps, progress=progress)
+    runs = load_run(run_dir, steps=steps, progress=progress, champions_only=True)
     name = runs[0].spec.name if runs else Path(run_dir).name
     return condition_from_runs(name, run_dir, runs)
 

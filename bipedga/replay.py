@@ -262,7 +262,7 @@ class ReplicateRun:
     replicate: int
     directory: Path
     spec: Spec  # the spec the trajectory ran under
-    evolution: store.Evolution
+    evolution: store.Evolution | None  # None in a directory of champion files only (as results/ ships runs)
     champion: store.Champion
     trajectory: dict[str, np.ndarray]
     distance: float  # fitness of that trajectory, ul
@@ -272,27 +272,37 @@ class ReplicateRun:
     rerun: bool  # True: re-simulated for the requested steps; False: the trajectory stored in best.h5
 
 
-def find_replicates(run_dir: Path) -> list[Path]:
-    """The replicate-NN directories of a run that hold an evolution.h5, in order; BipedgaError if there are none."""
+def find_replicates(run_dir: Path, champions_only: bool = False) -> list[Path]:
+    """The replicate-NN directories of a run that hold an evolution.h5, in order; BipedgaError if there are none.
+
+    With `champions_only`, a directory none of whose replicates holds an evolution.h5 may instead hold
+    only their champion files (replicate-NN/best.h5): the form in which finished runs are kept
+    (results/), their evolution files being large and regenerable from the spec and seed.
+    """
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise BipedgaError(f"{run_dir}: no such run directory")
     found = sorted(p for p in run_dir.glob("replicate-[0-9]*") if (p / "evolution.h5").is_file())
+    if not found and champions_only:
+        found = sorted(p for p in run_dir.glob("replicate-[0-9]*") if (p / "best.h5").is_file())
     if not found:
-        raise BipedgaError(f"{run_dir}: no runs found (expected {run_dir}/replicate-NN/evolution.h5, as `bipedga evolve` writes)")
+        also = " or replicate-NN/best.h5" if champions_only else ""
+        raise BipedgaError(f"{run_dir}: no runs found (expected {run_dir}/replicate-NN/evolution.h5{also}, as `bipedga evolve` writes)")
     return found
 
 
-def load_run(run_dir: Path, steps: int | None = None, progress=None) -> list[ReplicateRun]:
+def load_run(run_dir: Path, steps: int | None = None, progress=None, champions_only: bool = False) -> list[ReplicateRun]:
     """Every replicate of a run directory; with `steps`, each champion is replayed (and checked) for that many steps.
 
-    `progress(replicate_dir)` is called before each replicate is loaded or replayed.
+    `progress(replicate_dir)` is called before each replicate is loaded or replayed. With
+    `champions_only`, a directory of champion files alone is accepted (`find_replicates`; each
+    replicate's `evolution` is then None).
     """
     out = []
-    for rep_dir in find_replicates(run_dir):
+    for rep_dir in find_replicates(run_dir, champions_only):
         if progress is not None:
             progress(rep_dir)
-        evolution = store.read_evolution(rep_dir / "evolution.h5")
+        evolution = store.read_evolution(rep_dir / "evolution.h5") if (rep_dir / "evolution.h5").is_file() else None
         best = rep_dir / "best.h5"
         if not best.is_file():
             raise BipedgaError(f"{best}: missing (the replicate has no champion file yet)")
@@ -306,7 +316,8 @@ def load_run(run_dir: Path, steps: int | None = None, progress=None) -> list[Rep
                 raise BipedgaError(f"{best}: stores no trajectory; re-run the champions with --steps N")
             traj, distance, n, stop = champ.trajectory, champ.fitness, champ.steps, STOP_REASONS[champ.stop_reason]
             analysis = analyse(traj, stop)
-        out.append(ReplicateRun(int(evolution.attrs.get("replicate", len(out))), rep_dir, spec, evolution, champ,
+        replicate = int(evolution.attrs.get("replicate", len(out))) if evolution is not None else int(champ.replicate)
+        out.append(ReplicateRun(replicate, rep_dir, spec, evolution, champ,
                                 traj, distance, n, stop, analysis, steps is not None))
     return out
 

@@ -15,6 +15,7 @@ from rich.table import Table
 from bipedga.analysis import MIN_FINAL_ALTERNATIONS, MIN_FINAL_SPEED
 from bipedga.errors import BipedgaError
 from bipedga.replay import ReplicateRun, fmt, load_run
+from bipedga.spec import load_spec
 
 PAPER_STEPS = 5000  # the paper re-ran its champions for this many steps
 MISSING = "\u2014"
@@ -48,6 +49,7 @@ class RunReport:
     controller: str
     steps: int
     replicates: list[ReplicateRun]
+    generations: int  # the run's spec.yaml's ga.generations: what a replicate without its evolution file ran
 
     @property
     def label(self) -> str:
@@ -57,7 +59,7 @@ class RunReport:
         """(metric, value) in the table's order; the metric names are the keys of PAPER."""
         reps = self.replicates
         stable = [r for r in reps if r.analysis.stable]
-        last = np.array([r.evolution.champion_fitness[-1] for r in reps if r.evolution.generations])
+        last = np.array([x for x in map(last_fitness, reps) if not math.isnan(x)])
         distance = np.array([r.distance for r in reps])
         stopped = [r.stop_reason for r in reps if r.stop_reason != "completed"]
         reasons = ", ".join(f"{n} {why}" for why, n in sorted({s: stopped.count(s) for s in stopped}.items()))
@@ -68,7 +70,7 @@ class RunReport:
         def gait(value: Callable[[ReplicateRun], float], spec: str = ".3f") -> str:
             return _mean_sd([value(r) for r in measured], spec, basis)
 
-        gens = sorted({r.evolution.generations for r in reps})
+        gens = sorted({r.evolution.generations if r.evolution is not None else self.generations for r in reps})
         return [
             ("replicates", str(len(reps))),
             ("generations", "/".join(str(g) for g in gens)),
@@ -91,6 +93,14 @@ class RunReport:
         ]
 
 
+def last_fitness(r: ReplicateRun) -> float:
+    """The champion's fitness at the replicate's last generation: from its evolution file, or, in a
+    directory of champion files only, the champion file's (the last champion, as the GA keeps it)."""
+    if r.evolution is None:
+        return float(r.champion.fitness)
+    return float(r.evolution.champion_fitness[-1]) if r.evolution.generations else math.nan
+
+
 def _mean_sd(values: list[float], spec: str = ".3f", basis: str = "") -> str:
     """'mean +- sd' over the finite values, with how many there were out of how many ('n/a' if none)."""
     v = np.array([x for x in values if x is not None and math.isfinite(x)])
@@ -107,9 +117,11 @@ def build_report(run_dirs: list[Path], steps: int = PAPER_STEPS,
         raise BipedgaError(f"--steps must be at least 1, got {steps}")
     reports = []
     for run_dir in run_dirs:
-        reps = load_run(Path(run_dir), steps=steps, progress=progress)
+        reps = load_run(Path(run_dir), steps=steps, progress=progress, champions_only=True)
         spec = reps[0].spec
-        reports.append(RunReport(Path(run_dir), spec.name, spec.controller.value, steps, reps))
+        run_spec = Path(run_dir) / "spec.yaml"
+        generations = load_spec(run_spec).ga.generations if run_spec.is_file() else spec.ga.generations
+        reports.append(RunReport(Path(run_dir), spec.name, spec.controller.value, steps, reps, generations))
     return reports
 
 
@@ -136,7 +148,7 @@ def replicate_rows(reports: list[RunReport]) -> tuple[list[str], list[list]]:
     rows = []
     for rep in reports:
         for r in rep.replicates:
-            last = float(r.evolution.champion_fitness[-1]) if r.evolution.generations else math.nan
+            last = last_fitness(r)
             rows.append([str(rep.run_dir), rep.controller, r.replicate, last, r.distance] + list(r.analysis.summary().values()))
     return header, rows
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -13,8 +14,10 @@ from scipy.stats import mannwhitneyu
 from bipedga import compare as cp
 from bipedga import evolve
 from bipedga import robustness as rb
+from bipedga.errors import BipedgaError
 from bipedga.executor import InlineExecutor, LocalExecutor
-from bipedga.replay import load_champion
+from bipedga.replay import load_champion, load_run
+from bipedga.report import build_report
 
 
 @pytest.fixture(scope="module")
@@ -39,6 +42,27 @@ def test_condition_values_are_the_replicates_champions(two_conditions):
     np.testing.assert_array_equal(cond.values["final_fitness"], best)
     assert set(cond.values) == set(cp.METRICS)
     assert all(len(v) == 3 for v in cond.values.values())
+
+
+def test_report_and_compare_read_a_directory_of_champion_files_as_its_run(two_conditions, tmp_path):
+    """results/ keeps finished runs as champion files only (replicate-NN/best.h5 and spec.yaml): report
+    and compare give the same numbers from those as from the run; plot, which draws fitness curves, refuses."""
+    light = []
+    for run in two_conditions:
+        d = tmp_path / run.name
+        for rep in sorted(run.glob("replicate-*")):
+            (d / rep.name).mkdir(parents=True)
+            shutil.copy(rep / "best.h5", d / rep.name / "best.h5")
+        shutil.copy(run / "spec.yaml", d / "spec.yaml")
+        light.append(d)
+    for full, kept in zip(two_conditions, light):
+        a, b = cp.load_condition(full, steps=300), cp.load_condition(kept, steps=300)
+        assert (a.stable, a.replicates) == (b.stable, b.replicates)
+        assert all(np.array_equal(a.values[m], b.values[m], equal_nan=True) for m in cp.METRICS)
+    assert [dict(r.rows()) for r in build_report(list(two_conditions), steps=300)] == \
+        [dict(r.rows()) for r in build_report(light, steps=300)]
+    with pytest.raises(BipedgaError, match="evolution.h5"):
+        load_run(light[0])
 
 
 def test_pair_test_matches_scipy_and_effect_size_has_the_right_sign():
