@@ -427,6 +427,11 @@ def run() -> None:
     except BipedgaError as exc:
         err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
         sys.exit(1)
+    finally:
+        # The command is over and its exit code decided: a signal from here on could only break
+        # into the interpreter's own clean-up (and print an "Exception ignored" traceback).
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 if __name__ == "__main__":

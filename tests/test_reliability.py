@@ -305,9 +305,14 @@ def test_ctrl_c_stops_cleanly_and_the_run_resumes(tmp_path, bipedga_exe, spec_fi
     assert_identical_runs(reference, run_dir)
 
 
-def test_sigterm_stops_a_background_run_cleanly_and_it_resumes(tmp_path, bipedga_exe, spec_file, reference):
+def test_sigterm_stops_a_background_run_cleanly_and_it_resumes(tmp_path, bipedga_exe):
     # Started as `bipedga evolve ... &` would be (SIGINT ignored, as start_cli leaves it), stopped
-    # with `kill PID`: the run must end as after Ctrl-C, interrupted and resumable.
+    # with `kill PID`: the run must end as after Ctrl-C, interrupted and resumable. Its own spec
+    # runs 40 generations a replicate, so that the signal lands inside a run even on a fast machine.
+    spec_file = tmp_path / "long.yaml"
+    spec_file.write_text(SPEC.replace("generations: 8", "generations: 40"))
+    reference = tmp_path / "reference"
+    assert run_cli(bipedga_exe, "evolve", spec_file, "--out", reference).returncode == 0
     run_dir = tmp_path / "run"
     rep0 = run_dir / "replicate-00" / "evolution.h5"
     proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir, "--workers", "2", background=True)
