@@ -240,12 +240,13 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
 
         def start(g: int, genomes: np.ndarray | None, fitness: np.ndarray | None, steps: np.ndarray | None,
                   reasons: np.ndarray | None):
-            """Breed generation g from generation g-1 and send its new genomes to the workers."""
+            """Breed generation g from generation g-1 and send its new genomes to the workers, under
+            the spec generation g is scored in (`generation_world`), which is returned with them."""
             rng = ga.generation_rng(spec.run.seed, replicate, g)
             world = generation_world(spec, g)
             if g == 0:
                 first = ga.initial_population(rng, gas, length)
-                return first, None, submit_population(world, first, executor, None)
+                return first, None, submit_population(world, first, executor, None), world
             # Only a new genome fitter than the current champion can replace it: the champion is
             # kept, first in the next generation, and ranking is stable, so a tie leaves it champion.
             # A new genome's episode is guessed to last as long as its longer-lived parent's; copies
@@ -255,14 +256,14 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             guess = steps[off.parents].max(axis=1)
             if redraw:  # a new noise stream: the kept genomes' fitness came from another, so score all again
                 guess = np.concatenate([steps[off.kept], guess])
-                return off.genomes, None, submit_population(world, off.genomes, executor, None, guess)
+                return off.genomes, None, submit_population(world, off.genomes, executor, None, guess), world
             known = {genomes[k].tobytes(): (fitness[k], steps[k], reasons[k]) for k in off.kept}
-            return off.genomes, off.kept, submit_population(spec, off.new, executor, best, guess, known)
+            return off.genomes, off.kept, submit_population(world, off.new, executor, best, guess, known), world
 
         nxt = start(start_at, genomes, fitness, steps, reasons) if start_at < gas.generations else None
         t0 = time.perf_counter()
         for g in range(start_at, gas.generations):
-            new_genomes, kept, collect = nxt
+            new_genomes, kept, collect, world = nxt  # world: the spec generation g is scored under
             res, rec, n_eval = collect()
             if kept is None:
                 fitness, steps, reasons = res[:, 0], res[:, 1].astype(np.int32), res[:, 2].astype(np.int8)
@@ -278,7 +279,6 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             # A resumed run has not recorded its current champion yet; "all" needs its trajectory,
             # but best.h5 already holds that champion, found in an earlier generation.
             need = changed or (mode == "all" and best_traj is None)
-            world = generation_world(spec, g)
             recording = executor.submit(_record_packed, [(world, genomes[champ])]) if need and champ not in found else None
             # The next generation depends only on this one's genomes and fitness: its evaluations start
             # now, so the workers are busy while this generation's champion is recorded and it is written.

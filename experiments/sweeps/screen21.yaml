@@ -3,8 +3,8 @@
 # further normalisation"; the constant is not given, and bipedga's default reads it as 1 (ul). At
 # weight = gene x 3 a position of 5 ul drives a hidden neuron by up to 15, so by mid-evaluation the
 # positions saturate the networks and the gait changes as the biped travels: under the defaults, 1
-# of 6 final champions walks and 3 fall inside the 2000 steps (results/global_sensing). At x 0.1 a position of the evaluation's distance (about 10 ul) reads
-# about 1, the range of every other sensor. 60-generation screens understate global sensing (its
+# of 6 final champions walks and 3 fall inside the 2000 steps (results/global_sensing). At x 0.1 a
+# position of the evaluation's distance (about 10 ul) reads about 1, the range of every other sensor. 60-generation screens understate global sensing (its
 # one walker under the defaults came at generation 267), so this runs the paper's 300.
 # Control: results/global_sensing (x 1), the same seed.
 #   bipedga sweep experiments/sweeps/screen21.yaml --out runs/sweeps/screen21
