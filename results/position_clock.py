@@ -1,0 +1,66 @@
+"""Do global sensing's champions stop where their position inputs say, or where their body does? (issue 13)
+
+    .venv/bin/python results/position_clock.py CHAMPION.h5_OR_RUN_DIR... [--scales 0.8,0.9,1,1.1,1.25] [--steps 5000] [--csv OUT.csv]
+
+WP and FP are positions in ul without normalisation, so they grow with every step the biped
+travels: a network can read them as a clock. Each champion is re-run with the position inputs
+multiplied by each scale (network.position_input_scale times its own value) and nothing else
+changed. If a gait ends because its positions reach some reading, it ends at about the same
+*reading*, i.e. at a travel of that reading / scale: the distance at the stop goes as 1 / scale
+and scale x distance stays put. If it ends for a mechanical reason the stop should not follow the
+scale. Each line gives the stop, the step, the waist's forward travel at the stop and scale x
+that travel.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+
+from walker_check import champions  # this folder's champion-file finder
+
+from bipedga import episode
+from bipedga.spec import spec_from_text
+from bipedga.store import read_champion
+
+COLUMNS = ["champion", "scale", "stop", "steps", "waist_travel", "scaled_travel", "fitness"]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("paths", nargs="+")
+    ap.add_argument("--scales", default="0.8,0.9,1,1.1,1.25")
+    ap.add_argument("--steps", type=int, default=5000)
+    ap.add_argument("--csv")
+    args = ap.parse_args()
+    scales = [float(s) for s in args.scales.split(",")]
+    out = csv.DictWriter(sys.stdout, COLUMNS)
+    out.writeheader()
+    rows = []
+    for path in champions(args.paths):
+        champ = read_champion(path, with_trajectory=False)
+        spec = spec_from_text(champ.spec_text, source=str(path))
+        if spec.controller != "global_sensing":
+            print(f"{path}: not a global-sensing champion, skipped", file=sys.stderr)
+            continue
+        base = spec.network.position_input_scale
+        for s in scales:
+            r = episode.evaluate(spec.with_overrides(network={"position_input_scale": base * s}), champ.genome,
+                                 record=True, steps=args.steps)
+            travel = float(r.trajectory["waist_position"][-1, 0] - r.trajectory["waist_position"][0, 0])
+            row = {"champion": str(path), "scale": s, "stop": r.stop_name, "steps": int(r.steps),
+                   "waist_travel": round(travel, 2), "scaled_travel": round(s * travel, 2),
+                   "fitness": round(float(r.fitness), 2)}
+            rows.append(row)
+            out.writerow(row)
+            sys.stdout.flush()
+    if args.csv and rows:
+        with open(args.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, COLUMNS)
+            w.writeheader()
+            w.writerows(rows)
+
+
+if __name__ == "__main__":
+    main()
