@@ -3,8 +3,8 @@
 # normalization": the constant is open, and bipedga reads it as 1 (x 0.001, 0.1 and 1/3 are
 # screened: sections 5, 9 and 14). results/position_clock.py shows that under the defaults the
 # non-walking champions are tuned to the exact positions they saw: with the inputs x 0.9 or x 1.1
-# (nothing else changed) 10 of their 10 re-runs end sooner, 8 of them before 1000 steps, while
-# the one walker completes 5000 steps from x 0.8 to x 1.1. With a large constant a position
+# (nothing else changed) all 10 of their re-runs end sooner (steps 701-1764, against 1516-2778 at
+# x 1), while the one walker completes 5000 steps from x 0.8 to x 1.1. With a large constant a position
 # saturates any neuron it feeds within the first ul of travel, so it cannot serve as a clock, and
 # only a weighted difference FP - WP (the phase of the gait, the paper's stated purpose for them)
 # stays informative. A first round at the screening budget. Controls: screen 16 (x 1, 0 of 6 at
