@@ -18,6 +18,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from walker_check import write_csv  # this folder's shared helpers
 
 from bipedga import store
 from bipedga.spec import spec_from_text
@@ -55,10 +56,7 @@ def main() -> None:
     out.writeheader()
     out.writerows(table)
     if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, COLUMNS)
-            w.writeheader()
-            w.writerows(table)
+        write_csv(args.csv, table, COLUMNS)
 
 
 if __name__ == "__main__":

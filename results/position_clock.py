@@ -18,7 +18,7 @@ import argparse
 import csv
 import sys
 
-from walker_check import champions  # this folder's champion-file finder
+from walker_check import champions, write_csv  # this folder's champion-file finder and CSV writer
 
 from bipedga import episode
 from bipedga.spec import spec_from_text
@@ -56,10 +56,7 @@ def main() -> None:
             out.writerow(row)
             sys.stdout.flush()
     if args.csv and rows:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, COLUMNS)
-            w.writeheader()
-            w.writerows(rows)
+        write_csv(args.csv, rows, COLUMNS)
 
 
 if __name__ == "__main__":

@@ -75,6 +75,14 @@ def parse_sets(items: list[str]) -> dict[str, dict]:
     return changes
 
 
+def write_csv(path, rows: list[dict], columns: list[str] | None = None) -> None:
+    """Write rows (dicts) to a CSV file, in the order of `columns` (default: the first row's keys)."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns or list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
 def champions(paths: list[str]) -> list[Path]:
     """Champion files: each path's replicate-*/best.h5 at any depth (a run, a sweep point or a
     whole sweep), or the path itself when it is a file."""
@@ -104,10 +112,7 @@ def main() -> None:
         rows.append({"champion": str(path), "fitness": champ.fitness, "walker": ok, **facts})
         print(f"{path}: fitness {champ.fitness:.2f}  {'WALKER' if ok else 'no'}  {facts}", flush=True)
     if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_csv(args.csv, rows)
     print(f"{sum(r['walker'] for r in rows)} of {len(rows)} walkers", file=sys.stderr)
 
 
