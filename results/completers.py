@@ -18,10 +18,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from walker_check import write_csv  # this folder's shared helpers
+from champions_at import run_spec  # this folder's shared helpers
+from walker_check import write_csv
 
 from bipedga import store
-from bipedga.spec import spec_from_text
 
 COLUMNS = ["run", "replicate", "generation", "complete", "population", "champion_fitness",
            "champion_steps", "best_complete_fitness"]
@@ -29,8 +29,7 @@ COLUMNS = ["run", "replicate", "generation", "complete", "population", "champion
 
 def rows(run_dir: Path, generations: list[int]):
     """One row per replicate and asked-for generation (the last complete one if the run is shorter)."""
-    spec_path = run_dir / "spec.yaml"
-    horizon = spec_from_text(spec_path.read_text(), source=str(spec_path)).episode.steps
+    horizon = run_spec(run_dir).episode.steps
     for path in sorted(run_dir.glob("replicate-*/evolution.h5")):
         ev = store.read_evolution(path)
         for g in sorted({min(g, ev.generations - 1) for g in generations}):

@@ -1,4 +1,4 @@
-# Screen 22 (issue 13, results/README.md section 17): is the evaluation's horizon what stops
+# Screen 22 (issue 13, results/README.md sections 16 and 20): is the evaluation's horizon what stops
 # global sensing? Under the defaults (results/global_sensing) 1 of 6 final champions walks; three
 # fall inside the 2000 steps after 8-12 ul, which pays more than a slow walk, and fast gains that
 # fail just after step 2000 are kept in both conditions (the late loss, sections 8 and 13). At
@@ -6,7 +6,7 @@
 # departure from the paper's 2000 steps, never a default: it asks whether the horizon is the
 # cause. Global sensing with the paper's inputs (positions x 1), the paper's 300 generations.
 # Control: results/global_sensing (2000 steps), the same seed. Champions are re-run for 5000
-# steps, the issue's bar; walker_check.py at 8000 steps asks whether they outlast their horizon.
+# steps, the issue's bar; walker_check.py --steps 8000 can ask whether they outlast their horizon.
 #   bipedga sweep experiments/sweeps/screen22.yaml --out runs/sweeps/screen22
 base: ../global_sensing.yaml
 grid:

@@ -1,4 +1,4 @@
-# Screen 23 (issue 13, results/README.md section 18): the gene -> weight scale, screened rather than
+# Screen 23 (issue 13, results/README.md section 20): the gene -> weight scale, screened rather than
 # guessed. network.weight_scale 3 was the first value tried (under the waist fitness, where x 2 and
 # x 5 gave no walker in 3 replicates at population 100) and every default chosen since was chosen
 # at x 3; under the rearmost fitness and torsional friction 0.2 no other scale has been run. At

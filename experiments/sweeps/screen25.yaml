@@ -1,4 +1,4 @@
-# Screen 25 (issue 13, results/README.md section 17): torque ceilings above 60. The default
+# Screen 25 (issue 13, results/README.md sections 18-19): torque ceilings above 60. The default
 # actuator.max_torque 60 [U] is the least ceiling of those screened at which walkers evolved
 # (screens 4 and 8: 30, 45, 50, 55 gave 0-1 of 6, 60 gave 4 of 6) and about the least at which
 # the stance hip roll can carry the body on one leg (about 57 is needed). No ceiling above 60 has

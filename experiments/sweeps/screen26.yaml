@@ -1,4 +1,4 @@
-# Screen 26 (issue 13, results/README.md section 19): is the evaluation's horizon what stops global
+# Screen 26 (issue 13, results/README.md sections 19-20): is the evaluation's horizon what stops global
 # sensing, where the late loss is its only failure? At torque ceiling 75 and the paper's budget,
 # 2 of 6 global-sensing champions walk and all four others complete the 2000 steps and fall or
 # leave the ground at steps 2105-2947 (screen 25 extended to 300 generations). At 4000 steps a
