@@ -1,0 +1,15 @@
+# Issue 13, results/README.md section 21: what makes a global-sensing gait outlast the evaluation.
+# At torque ceiling 75 all six global-sensing populations of the paper's budget complete the 2000
+# steps, and 4 of 6 final champions stop soon after them (steps 2105-2947, section 19). One setting
+# at a time that could make gaits recover rather than end where the evaluation ends, against the
+# control of screen 25 (global sensing, torque 75, the same seed and budget: 1 of 6 walkers).
+# Seed 2003, population 200, 6 replicates, 60 generations.
+# This one: hip pitch range +-pi/9, the glyphs' alternative (default +-pi/7): smaller steps, as the paper's.
+#   bipedga sweep experiments/sweeps/screen29.yaml --out runs/sweeps/screen29
+base: ../global_sensing.yaml
+grid:
+  body.hip_pitch_range: [[-0.349066, 0.349066]]
+overrides:
+  actuator: {max_torque: 75.0}
+  ga: {generations: 60}
+rerun_steps: 5000
