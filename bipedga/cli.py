@@ -189,7 +189,7 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
 
 @app.command()
 def sweep(
-    sweep_path: Path = typer.Argument(..., metavar="SWEEP.yaml", help="Sweep file: base spec, grid, overrides, rerun_steps."),
+    sweep_path: Path = typer.Argument(..., metavar="SWEEP.yaml", help="Sweep file: base spec, grid (or points), overrides, rerun_steps."),
     out: Path = typer.Option(..., "--out", "-o", help="Sweep directory: one run directory per grid point, and the tables."),
     sets: list[str] = typer.Option([], "--set", help="Add or replace a grid axis: FIELD=V1,V2,... (repeatable)."),
     workers: Optional[int] = typer.Option(None, "--workers", "-w", help="Worker processes (overrides run.workers)."),

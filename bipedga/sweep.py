@@ -1,5 +1,5 @@
-"""Parameter sweeps: one experiment over a grid of spec settings, each point an ordinary run directory,
-every replicate's champion re-run and classed (analysis.outcome), one table per sweep.
+"""Parameter sweeps: one experiment over a grid of spec settings (or a list of points), each point an
+ordinary run directory, every replicate's champion re-run and classed (analysis.outcome), one table per sweep.
 
 A sweep directory holds `sweep.json` (the resolved grid: what a resume must match), one run
 directory per point, named from its values (`actuator.max_torque=30__run.replicates=2`), and in
@@ -69,7 +69,8 @@ class SweepFile(BaseModel):
 
     base: str | None = Field(None, description="A spec file the points start from, relative to the sweep file.")
     spec: dict[str, Any] | None = Field(None, description="Inline spec fields the points start from (instead of base).")
-    grid: dict[str, list[Any]] = Field(..., min_length=1, description="Dotted spec field -> values to try; the points are the product of the lists.")
+    grid: dict[str, list[Any]] | None = Field(None, min_length=1, description="Dotted spec field -> values to try; the points are the product of the lists.")
+    points: list[dict[str, Any]] | None = Field(None, min_length=1, description="Instead of grid: the points themselves, each a mapping of dotted spec field -> value; a field a point leaves out keeps the base's value, and {} is the base itself (a control inside the sweep). For screening one setting at a time.")
     overrides: dict[str, Any] = Field(default_factory=dict, description="Nested spec fields set for every point (e.g. a screening budget).")
     rerun_steps: int = Field(5000, ge=1, description="Steps each replicate's champion is re-run before it is classed (the paper re-ran for 5000).")
 
@@ -77,6 +78,8 @@ class SweepFile(BaseModel):
     def _one_start(self) -> SweepFile:
         if (self.base is None) == (self.spec is None):
             raise ValueError("give either base: (a spec file) or spec: (inline spec fields), not both or neither")
+        if (self.grid is None) == (self.points is None):
+            raise ValueError("give either grid: (fields -> values, crossed) or points: (a list of settings), not both or neither")
         return self
 
 
@@ -87,6 +90,7 @@ class Point:
     values: dict[str, Any]
     name: str
     spec: Spec
+    set: tuple[str, ...] | None = None  # a points: sweep's point: the fields it sets (the rest are the base's)
 
 
 @dataclass(frozen=True)
@@ -101,7 +105,7 @@ class Sweep:
         return {"format": FORMAT, "format_version": 1, "fields": self.fields, "rerun_steps": self.rerun_steps,
                 "points": [{"name": p.name, "values": p.values, "spec_name": p.spec.name,
                             "spec_hash": p.spec.science_hash(), "replicates": p.spec.run.replicates}
-                           for p in self.points]}
+                           | ({} if p.set is None else {"set": list(p.set)}) for p in self.points]}
 
 
 # -- the sweep file ---------------------------------------------------------------------------------
@@ -199,6 +203,8 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
     if not isinstance(data, dict):
         raise BipedgaError(f"{path}: a sweep file must be a YAML mapping (base/spec, grid, overrides, rerun_steps)")
     data = dict(data)
+    if sets and data.get("points") is not None:
+        raise BipedgaError(f"{path}: --set adds a grid axis, and this sweep file lists its points (points:); add the setting to them")
     if sets:
         grid = dict(data.get("grid") or {}) if isinstance(data.get("grid") or {}, dict) else {}
         for option in sets:
@@ -224,6 +230,8 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
         base["run"].update({k: v for k, v in execution.items() if v is not None})
     base_spec = parse_spec(base, source=f"{path}: overrides")
 
+    if sweep.points is not None:
+        return Sweep(path, *_listed_points(sweep.points, base, base_spec, str(path)), sweep.rerun_steps)
     fields = list(sweep.grid)
     for name in fields:
         _check_field(name, str(path))
@@ -240,11 +248,7 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
     for index in itertools.product(*(range(len(sweep.grid[k])) for k in fields)):
         written = {k: sweep.grid[k][i] for k, i in zip(fields, index)}
         label = ", ".join(f"{k}={value_text(v)}" for k, v in written.items())
-        spec_data = copy.deepcopy(base)
-        for k, v in written.items():
-            _set_field(spec_data, k, v)
-        spec_data["name"] = f"{base_spec.name} [{label}]"
-        spec = parse_spec(spec_data, source=f"{path}: point {label}")
+        spec = _point_spec(base, base_spec.name, written, label, f"{path}: point {label}")
         values = {k: _resolved(spec, k) for k in fields}
         for k, i in zip(fields, index):
             j = seen[k].setdefault(json.dumps(values[k]), i)
@@ -257,6 +261,43 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
         names[name] = label
         points.append(Point(values, name, spec))
     return Sweep(path, fields, points, sweep.rerun_steps)
+
+
+def _point_spec(base: dict, base_name: str, written: dict[str, Any], label: str, source: str) -> Spec:
+    """The base (resolved, as JSON) with one point's dotted fields set, named for them, validated."""
+    spec_data = copy.deepcopy(base)
+    for k, v in written.items():
+        _set_field(spec_data, k, v)
+    spec_data["name"] = f"{base_name} [{label}]"
+    return parse_spec(spec_data, source=source)
+
+
+def _listed_points(listed: list[dict[str, Any]], base: dict, base_spec: Spec, source: str) -> tuple[list[str], list[Point]]:
+    """A `points:` sweep's fields (every field any point sets, in the order they first appear) and points.
+
+    Each point's values hold every field, resolved (a field it leaves out shows the base's value),
+    so the tables line up; its directory is named from the fields it sets ("base" for {})."""
+    if len(listed) > MAX_POINTS:
+        raise BipedgaError(f"{source}: {len(listed)} points, more than {MAX_POINTS}")
+    fields = list(dict.fromkeys(k for written in listed for k in written))
+    for name in fields:
+        _check_field(name, source)
+    points: list[Point] = []
+    seen: dict[str, int] = {}
+    for i, written in enumerate(listed):
+        label = ", ".join(f"{k}={value_text(v)}" for k, v in written.items()) or "base"
+        spec = _point_spec(base, base_spec.name, written, label, f"{source}: point {i + 1} ({label})")
+        values = {k: _resolved(spec, k) for k in fields}
+        j = seen.setdefault(json.dumps(values), i)
+        if j != i:  # e.g. {physics.friction: 1.0} next to {}, when the base's friction is 1
+            raise BipedgaError(f"{source}: points {j + 1} and {i + 1} are the same setting ({label})")
+        name = point_name({k: values[k] for k in written}) if written else "base"
+        points.append(Point(values, name, spec, tuple(written)))
+    names = [p.name for p in points]
+    for i, name in enumerate(names):
+        if names.index(name) != i:
+            raise BipedgaError(f"{source}: points {names.index(name) + 1} and {i + 1} would share the directory {name!r}")
+    return fields, points
 
 
 # -- the sweep directory ------------------------------------------------------------------------------
@@ -647,7 +688,12 @@ def write_figure(out: Path, manifest: dict, outcomes: list[ReplicateOutcome]) ->
     from bipedga.plots import save_figure, sweep_figure
 
     fields = manifest["fields"]
-    labels = [[show_value(p["values"][k]) for k in fields] for p in manifest["points"]]
+    if all("set" in p for p in manifest["points"]):  # a points: sweep: each bar names what its point changed
+        labels = [[f"{k.rsplit('.', 1)[-1]}={show_value(p['values'][k])}" for k in p["set"]] or ["base"]
+                  for p in manifest["points"]]
+        fields = ["setting (all others the base's)"]
+    else:
+        labels = [[show_value(p["values"][k]) for k in fields] for p in manifest["points"]]
     counts = [{c: sum(o.point == p["name"] and o.outcome == c for o in outcomes) for c in analysis.OUTCOMES}
               for p in manifest["points"]]
     n = sum(p["replicates"] for p in manifest["points"])

@@ -23,11 +23,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import loop_oracle  # noqa: E402  the reference loop, whose inputs pass through InputBuffer.fill
-from walker_check import champions, check, write_csv  # noqa: E402  this folder's finder, walker test and CSV writer
+from position_clock import global_sensing_champions  # noqa: E402  this folder's champion finder
+from walker_check import check, write_csv  # noqa: E402  this folder's walker test and CSV writer
 
 from bipedga import controller as ctl  # noqa: E402
-from bipedga.spec import spec_from_text  # noqa: E402
-from bipedga.store import read_champion  # noqa: E402
 
 COLUMNS = ["champion", "inputs", "stop", "steps", "waist_travel", "walks"]
 
@@ -68,12 +67,7 @@ def main() -> None:
     out = csv.DictWriter(sys.stdout, COLUMNS)
     out.writeheader()
     rows = []
-    for path in champions(args.paths):
-        champ = read_champion(path, with_trajectory=False)
-        spec = spec_from_text(champ.spec_text, source=str(path))
-        if spec.controller != "global_sensing":
-            print(f"{path}: not a global-sensing champion, skipped", file=sys.stderr)
-            continue
+    for path, champ, spec in global_sensing_champions(args.paths):
         start = (spec.episode.steps if args.from_step is None else args.from_step) - spec.episode.initial_command_steps
         for label in ("as stored", f"shifted from step {start + spec.episode.initial_command_steps}"):
             if label == "as stored":

@@ -27,6 +27,17 @@ from bipedga.store import read_champion
 COLUMNS = ["champion", "scale", "stop", "steps", "waist_travel", "scaled_travel", "fitness"]
 
 
+def global_sensing_champions(paths: list[str]):
+    """(path, champion, spec) of each global-sensing champion file under `paths`; others are named and skipped."""
+    for path in champions(paths):
+        champ = read_champion(path, with_trajectory=False)
+        spec = spec_from_text(champ.spec_text, source=str(path))
+        if spec.controller != "global_sensing":
+            print(f"{path}: not a global-sensing champion, skipped", file=sys.stderr)
+            continue
+        yield path, champ, spec
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("paths", nargs="+")
@@ -38,12 +49,7 @@ def main() -> None:
     out = csv.DictWriter(sys.stdout, COLUMNS)
     out.writeheader()
     rows = []
-    for path in champions(args.paths):
-        champ = read_champion(path, with_trajectory=False)
-        spec = spec_from_text(champ.spec_text, source=str(path))
-        if spec.controller != "global_sensing":
-            print(f"{path}: not a global-sensing champion, skipped", file=sys.stderr)
-            continue
+    for path, champ, spec in global_sensing_champions(args.paths):
         base = spec.network.position_input_scale
         for s in scales:
             r = episode.evaluate(spec.with_overrides(network={"position_input_scale": base * s}), champ.genome,

@@ -118,6 +118,33 @@ def test_two_point_sweep_writes_run_dirs_tables_and_figure(tmp_path, repo, biped
     assert f"{float(table[0]['median_rerun_distance']):.3f}" in rep.stdout
 
 
+def test_a_points_sweep_runs_each_listed_setting_against_the_base_in_it(tmp_path, bipedga_exe):
+    path = _write(tmp_path, _points([{}, {"actuator.max_torque": 45}, {"physics.friction": 2, "actuator.kp": 5}]))
+    sweep = load_sweep(path)
+    assert [p.name for p in sweep.points] == ["base", "actuator.max_torque=45", "physics.friction=2__actuator.kp=5"]
+    # Every point shows every field, the base's value where it sets none, so the table's columns line up.
+    assert [p.values for p in sweep.points] == [
+        {"actuator.max_torque": 60.0, "physics.friction": 1.0, "actuator.kp": 3.0},
+        {"actuator.max_torque": 45.0, "physics.friction": 1.0, "actuator.kp": 3.0},
+        {"actuator.max_torque": 60.0, "physics.friction": 2.0, "actuator.kp": 5.0}]
+    base, torque, both = (p.spec.model_dump() for p in sweep.points)
+    assert {k for k in base if base[k] != torque[k]} == {"name", "actuator"} and torque["actuator"]["max_torque"] == 45
+    assert {k for k in base if base[k] != both[k]} == {"name", "actuator", "physics"}
+
+    out = tmp_path / "sweep"
+    res = run_cli(bipedga_exe, "sweep", path, "--out", out)
+    assert res.returncode == 0, res.stderr
+    table = rows(out / "sweep.csv")
+    assert [(r["actuator.max_torque"], r["physics.friction"], r["actuator.kp"]) for r in table] == \
+        [("60.0", "1.0", "3.0"), ("45.0", "1.0", "3.0"), ("60.0", "2.0", "5.0")]
+    assert [p["set"] for p in json.loads((out / "sweep.json").read_text())["points"]] == \
+        [[], ["actuator.max_torque"], ["physics.friction", "actuator.kp"]]
+    assert (out / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    g0 = [store.read_evolution(out / p.name / "replicate-00/evolution.h5").genomes[0] for p in sweep.points]
+    assert all(np.array_equal(g0[0], g) for g in g0[1:])  # the control evolves from the same population
+    assert run_cli(bipedga_exe, "sweep", path, "--out", out, "--resume").returncode == 0  # nothing left to do, same sweep
+
+
 # -- killed and resumed ---------------------------------------------------------------------------------
 
 
@@ -194,6 +221,13 @@ def _with(**changes) -> dict:
     return data
 
 
+def _points(points) -> dict:
+    """GOOD with a list of points in place of its grid."""
+    data = _with(points=points)
+    del data["grid"]
+    return data
+
+
 BAD = [
     ("unknown grid field", _with(grid={"actuator.max_torq": [1, 2]}), [], ["'actuator.max_torq'", "not a spec field"]),
     ("section as a field", _with(grid={"ga": [1, 2]}), [], ["'ga'", "not a spec field"]),
@@ -216,6 +250,13 @@ BAD = [
     ("--set without values", GOOD, ["--set", "actuator.max_torque"], ["--set", "FIELD=V1,V2"]),
     ("--set wrong type", GOOD, ["--set", "episode.steps=10,ten"], ["point actuator.max_torque=30, episode.steps=ten", "episode.steps"]),
     ("not YAML", "grid: [", [], ["not valid YAML"]),
+    ("both grid and points", _with(points=[{}]), [], ["grid", "points", "not both"]),
+    ("neither grid nor points", _points(None), [], ["grid", "points", "neither"]),
+    ("no points", _points([]), [], ["points"]),
+    ("unknown field in a point", _points([{}, {"physics.frictoin": 5}]), [], ["'physics.frictoin'", "not a spec field"]),
+    ("a point that is the base", _points([{}, {"actuator.kp": 3.0}]), [], ["points 1 and 2", "same setting"]),
+    ("a point's bad value", _points([{"episode.steps": "ten"}]), [], ["point 1 (episode.steps=ten)", "episode.steps"]),
+    ("--set on points", _points([{}]), ["--set", "actuator.kp=1,2"], ["--set", "points:"]),
 ]
 
 

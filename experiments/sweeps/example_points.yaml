@@ -1,0 +1,13 @@
+# One setting at a time around the base, with the base itself as the control inside the sweep (the
+# same seeds at every point): a screening budget, as example.yaml.
+#   bipedga sweep experiments/sweeps/example_points.yaml --out runs/sweeps/example_points
+base: ../decoupled.yaml
+points:
+  - {}                                   # the base (DIR/base/)
+  - {physics.friction: 5.0}              # near the lab's later no-slip contact
+  - {physics.time_step: 0.01}            # the paper's other time step
+  - {body.hip_pitch_range: [-0.349066, 0.349066]}   # +-pi/9
+overrides:
+  ga: {population: 60, generations: 30}
+  run: {seed: 1, replicates: 3}
+rerun_steps: 5000
