@@ -381,7 +381,9 @@ def sweep_figure(fields: list[str], labels: list[list[str]], counts: list[dict[s
         ax.set_ylabel(fields[0])
         fig.colorbar(image, ax=ax, label="walker fraction")
     else:
-        fig = _figure(max(4.0, 0.9 * len(labels) + 2.5), 4.0)
+        longest = max((len(line) for lab in labels for line in lab), default=1)
+        slot = max(0.9, 0.075 * longest)  # inches per bar: wide enough for its label at fontsize 8
+        fig = _figure(max(4.0, slot * len(labels) + 2.5), 4.0)
         ax = fig.subplots()
         x = np.arange(len(labels))
         bottom = np.zeros(len(labels))
