@@ -69,7 +69,7 @@ class BodySpec(_Section):
 class ActuatorSpec(_Section):
     """The torsional actuators of Eq. (1): velocity proportional to the angle error, torque capped."""
 
-    kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s.")
+    kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s. Screened (results/README.md, screen 34: decoupled, torque 75, friction 5, 60 generations): 2 and 5 evolve 3 of 6 walkers each, the lab's 3 evolves 6 of 6.")
     output_map: Literal["range", "scale"] = Field("range", description="[U] How a motor output o in [-1, 1] becomes a desired angle: 'range', linearly onto the joint's range (o = 0 is its middle); or 'scale', the lab's later code, a pure scale o * max(|low|, |high|) (o = 0 is straight, and half of the knee's outputs press it against its straight stop). The paper: outputs 'are scaled to fit the range'.")
     max_torque: float = Field(60.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. Chosen by screening (README, 'Which defaults are recovered'; results/README.md, screens 4 and 8): with the paper's GA, 60 generations of 6 replicates evolved walkers in 4 of 6 at 60 and in none at 30, 45, 50 and 55 (1 of 6 at 45 by bipedga's own test only); 60 is about the least at which the stance hip roll can carry the body on one leg (about 57 is needed). Screen 25 (results/README.md, sections 18-19): 75 ties with 60 at the paper's budget on final champions (3 + 2 walkers of 12 against 4 + 1) though it holds walkers far more often in between (decoupled 32 of 36 champions classed at generations 60-300, against 18); 60 is kept as nearer the paper's 'relatively low'.")
 
