@@ -70,3 +70,20 @@ def test_solver_residual_threshold_is_set_at_every_build():
     again = episode.evaluate(Spec(), genome, steps=600)
     assert loose.fitness != default.fitness
     assert (again.fitness, again.steps, again.stop_reason) == (default.fitness, default.steps, default.stop_reason)
+
+
+def test_survival_twins_are_small_perturbations_of_the_re_run():
+    """results/survival.py's twins differ from the unperturbed re-run, and only by a trace at first:
+    the fraction of twins that walk measures a gait's sensitivity, not a different world."""
+    from survival import survival, twin_spec
+
+    spec, genome = Spec(), handmade.existence_walker()
+    own = episode.evaluate(spec, genome, record=True, steps=300).trajectory["waist_position"]
+    twins = [episode.evaluate(twin_spec(spec, 1e-9, s), genome, record=True, steps=300).trajectory["waist_position"]
+             for s in (1, 2)]
+    gaps = [float(np.abs(np.asarray(t) - np.asarray(own)).max()) for t in twins]
+    assert all(0.0 < g < 1e-5 for g in gaps), gaps
+    assert not np.array_equal(twins[0], twins[1])  # each twin has its own noise stream
+    walks_unperturbed, walks, lengths = survival(spec, genome, 600, 2, 1e-9)
+    assert len(walks) == len(lengths) == 2 and all(0 < n <= 600 for n in lengths)
+    assert walks_unperturbed == check(episode.evaluate(spec, genome, record=True, steps=600).trajectory, "completed", 600)[0]
