@@ -44,7 +44,7 @@ from bipedga.evolve import (
     spec_difference,
     write_run_best,
 )
-from bipedga.executor import Executor, InlineExecutor
+from bipedga.executor import POLL_SECONDS, Executor, InlineExecutor
 from bipedga.limits import check_resources
 from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, spec_from_text, yaml_values
 
@@ -551,7 +551,12 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
     pool = ThreadPoolExecutor(max(1, min(threads, len(jobs))), thread_name_prefix="sweep-replicate")
     futures = [pool.submit(job, p, r) for p, r in jobs]
     try:
-        wait(futures, return_when=FIRST_EXCEPTION)
+        # In slices: the OS may deliver Ctrl-C or SIGTERM to a replicate's thread, and Python runs
+        # the handler only when this (the main) thread next executes, which an unbounded wait
+        # would put off until the whole sweep is done.
+        pending = set(futures)
+        while pending and not any(f.exception() is not None for f in futures if f.done()):
+            _, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
         for f in futures:  # the first failure in the sweep's order
             if f.done() and f.exception() is not None:
                 raise f.exception()

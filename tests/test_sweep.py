@@ -410,3 +410,43 @@ def test_a_sweep_started_before_a_field_was_added_resumes_and_a_changed_setting_
     spec_file.write_text(spec_file.read_text().replace("steps: 50\n", "steps: 60\n"))
     line = one_error_line(run_cli(bipedga_exe, "sweep", path, "--out", out, "--resume"))
     assert "actuator.max_torque=45" in line and "episode.steps was 60, now 50" in line
+
+
+def test_a_signal_that_lands_on_a_replicate_thread_still_stops_the_sweep(tmp_path):
+    """The OS may hand Ctrl-C or SIGTERM to any thread of the process, and Python runs the handler
+    only in the main thread, the next time it executes: a main thread asleep until every replicate
+    is done would leave a sweep that cannot be stopped (seen on a 300-generation sweep)."""
+    import threading
+
+    from bipedga.executor import InlineExecutor
+    from bipedga.sweep import prepare_out_dir, run_sweep
+
+    path = tmp_path / "long.yaml"
+    path.write_text(RESUME_SWEEP.replace("generations: 6", "generations: 1000"))
+    sweep, out = load_sweep(path), tmp_path / "out"
+    prepare_out_dir(sweep, out, overwrite=False, resume=False)
+    first = out / "actuator.max_torque=30" / "replicate-00" / "evolution.h5"
+    sent = []
+
+    def interrupt_a_replicate_thread() -> None:
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < TIMEOUT:
+            threads = [t for t in threading.enumerate() if t.name.startswith("sweep-replicate")]
+            if threads and generations_complete(first) >= 2:
+                signal.pthread_kill(threads[0].ident, signal.SIGINT)
+                sent.append(threads[0].name)
+                return
+            time.sleep(0.02)
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # a background job may ignore it
+    helper = threading.Thread(target=interrupt_a_replicate_thread)
+    try:
+        helper.start()
+        with pytest.raises(KeyboardInterrupt):
+            run_sweep(sweep, out, InlineExecutor(), threads=1)  # one world per process: one replicate thread
+    finally:
+        helper.join()
+        signal.signal(signal.SIGINT, previous)
+    assert sent, "no replicate thread was found to signal"
+    done = [generations_complete(p) for p in out.glob("*/replicate-*/evolution.h5")]
+    assert done and max(done) < 1000, done  # stopped, not run to the end and then interrupted
