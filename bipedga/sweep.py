@@ -496,6 +496,8 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
     complete generation and reuses finished re-runs (their rerun.json).
     """
     out = Path(out)
+    if isinstance(executor, InlineExecutor):
+        threads = 1  # its evaluations share this process's one physics client
     stop = threading.Event()
     shared = _Stoppable(executor, stop)
     jobs = [(p, r) for p in sweep.points for r in range(p.spec.run.replicates)]

@@ -443,7 +443,7 @@ def test_a_signal_that_lands_on_a_replicate_thread_still_stops_the_sweep(tmp_pat
     try:
         helper.start()
         with pytest.raises(KeyboardInterrupt):
-            run_sweep(sweep, out, InlineExecutor(), threads=1)  # one world per process: one replicate thread
+            run_sweep(sweep, out, InlineExecutor(), threads=2)  # clamped to 1: one physics client per process
     finally:
         helper.join()
         signal.signal(signal.SIGINT, previous)
