@@ -87,3 +87,16 @@ def test_survival_twins_are_small_perturbations_of_the_re_run():
     walks_unperturbed, walks, lengths = survival(spec, genome, 600, 2, 1e-9)
     assert len(walks) == len(lengths) == 2 and all(0 < n <= 600 for n in lengths)
     assert walks_unperturbed == check(episode.evaluate(spec, genome, record=True, steps=600).trajectory, "completed", 600)[0]
+
+
+def test_divergence_open_loop_twins_start_together_and_part():
+    """results/divergence.py's open-loop twins: the same walk twice is the same walk, and a 1e-9
+    nudge of one hip target at step 50 leaves a gap that is tiny at first and then grows."""
+    from divergence import OPEN_LOOP_GAITS, open_loop_walk
+
+    spec, gait = Spec().with_overrides(actuator={"max_torque": 75.0}), OPEN_LOOP_GAITS[0]
+    a, again, nudged = (open_loop_walk(spec, gait, eps, 700) for eps in (0.0, 0.0, 1e-9))
+    assert np.array_equal(a, again)
+    gap = np.linalg.norm(a - nudged, axis=1)
+    assert not gap[:50].any() and 0 < gap[100] < 1e-8
+    assert gap[699] > 100 * gap[100]
