@@ -21,7 +21,6 @@ import argparse
 import math
 
 import numpy as np
-
 from walker_check import parse_sets  # this folder's --set parser
 
 from bipedga import episode

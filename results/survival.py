@@ -17,15 +17,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 import numpy as np
-
-from walker_check import champions, check, parse_sets, write_csv  # this folder's independent test
+from walker_check import champion_runs, check, parse_sets, write_csv  # this folder's independent test
 
 from bipedga import episode
-from bipedga.spec import spec_from_text
-from bipedga.store import read_champion
 
 
 def twin_spec(spec, noise: float, stream: int):
@@ -58,13 +54,8 @@ def main() -> None:
     args = ap.parse_args()
     if args.twins < 1 or args.noise <= 0:
         sys.exit("error: --twins must be at least 1 and --noise positive")
-    changes = parse_sets(args.set)
     rows = []
-    for path in champions(args.paths):
-        champ = read_champion(path, with_trajectory=False)
-        spec = spec_from_text(champ.spec_text, source=str(path))
-        if changes:
-            spec = spec.with_overrides(**changes)
+    for path, champ, spec in champion_runs(args.paths, parse_sets(args.set)):
         if spec.episode.sensor_noise:
             sys.exit(f"error: {path}: evolved with episode.sensor_noise {spec.episode.sensor_noise}; its twins would replace that noise")
         own, walks, lengths = survival(spec, champ.genome, args.steps, args.twins, args.noise)

@@ -92,6 +92,15 @@ def champions(paths: list[str]) -> list[Path]:
     return out
 
 
+def champion_runs(paths: list[str], changes: dict[str, dict]):
+    """(path, champion, spec) for each champion file under `paths`: its stored spec with `changes`
+    (parse_sets' --set options) applied."""
+    for path in champions(paths):
+        champ = read_champion(path, with_trajectory=False)
+        spec = spec_from_text(champ.spec_text, source=str(path))
+        yield path, champ, spec.with_overrides(**changes) if changes else spec
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("paths", nargs="+")
@@ -100,13 +109,8 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], metavar="SECTION.FIELD=VALUE",
                     help="re-run every champion with this spec field changed (repeatable)")
     args = ap.parse_args()
-    changes = parse_sets(args.set)
     rows = []
-    for path in champions(args.paths):
-        champ = read_champion(path, with_trajectory=False)
-        spec = spec_from_text(champ.spec_text, source=str(path))
-        if changes:
-            spec = spec.with_overrides(**changes)
+    for path, champ, spec in champion_runs(args.paths, parse_sets(args.set)):
         r = episode.evaluate(spec, champ.genome, record=True, steps=args.steps)
         ok, facts = check(r.trajectory, r.stop_name, args.steps)
         rows.append({"champion": str(path), "fitness": champ.fitness, "walker": ok, **facts})
