@@ -69,7 +69,8 @@ def test_control_loop_replayed_from_the_trajectory(make_spec, random_genome, con
         touch = np.where(tr["foot_contact"][t - 1] > 0, 1.0, -1.0)
         feet_x = tr["foot_position"][t - 1][:, 0] - np.array([0.0, 0.0])  # feet start at x = 0
         wo = min(abs(tr["yaw"][t - 1]), spec.episode.max_yaw)
-        x = ctl.network_inputs(a, scaled, touch, wo, tr["waist_position"][t - 1][0], feet_x)
+        pos = spec.network.position_input_scale
+        x = ctl.network_inputs(a, scaled, touch, wo, pos * tr["waist_position"][t - 1][0], pos * feet_x)
         out = ref.step(x)
         np.testing.assert_allclose(tr["motor_output"][t], out, atol=1e-12, err_msg=f"step {t}")
         np.testing.assert_allclose(tr["hidden"][t], ref.hidden.reshape(-1), atol=1e-12)
