@@ -19,6 +19,7 @@ import pytest
 from bipedga import analysis, store
 from bipedga.analysis import MIN_STEPPER_ALTERNATIONS
 from bipedga.episode import STOP_REASONS, TRAJECTORY_FIELDS
+from bipedga.spec import Spec
 from bipedga.sweep import first_walker_generation, load_sweep, point_name
 
 TIMEOUT = 120
@@ -123,10 +124,11 @@ def test_a_points_sweep_runs_each_listed_setting_against_the_base_in_it(tmp_path
     sweep = load_sweep(path)
     assert [p.name for p in sweep.points] == ["base", "actuator.max_torque=45", "physics.friction=2__actuator.kp=5"]
     # Every point shows every field, the base's value where it sets none, so the table's columns line up.
+    tau = Spec().actuator.max_torque  # the base sets none: the default
     assert [p.values for p in sweep.points] == [
-        {"actuator.max_torque": 60.0, "physics.friction": 1.0, "actuator.kp": 3.0},
+        {"actuator.max_torque": tau, "physics.friction": 1.0, "actuator.kp": 3.0},
         {"actuator.max_torque": 45.0, "physics.friction": 1.0, "actuator.kp": 3.0},
-        {"actuator.max_torque": 60.0, "physics.friction": 2.0, "actuator.kp": 5.0}]
+        {"actuator.max_torque": tau, "physics.friction": 2.0, "actuator.kp": 5.0}]
     base, torque, both = (p.spec.model_dump() for p in sweep.points)
     assert {k for k in base if base[k] != torque[k]} == {"name", "actuator"} and torque["actuator"]["max_torque"] == 45
     assert {k for k in base if base[k] != both[k]} == {"name", "actuator", "physics"}
@@ -136,7 +138,7 @@ def test_a_points_sweep_runs_each_listed_setting_against_the_base_in_it(tmp_path
     assert res.returncode == 0, res.stderr
     table = rows(out / "sweep.csv")
     assert [(r["actuator.max_torque"], r["physics.friction"], r["actuator.kp"]) for r in table] == \
-        [("60.0", "1.0", "3.0"), ("45.0", "1.0", "3.0"), ("60.0", "2.0", "5.0")]
+        [(str(tau), "1.0", "3.0"), ("45.0", "1.0", "3.0"), (str(tau), "2.0", "5.0")]
     assert [p["set"] for p in json.loads((out / "sweep.json").read_text())["points"]] == \
         [[], ["actuator.max_torque"], ["physics.friction", "actuator.kp"]]
     assert (out / "sweep.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
