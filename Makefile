@@ -14,11 +14,11 @@ $(STAMP): pyproject.toml setup.py bipedga/_loop.c
 
 install: $(STAMP)  ## create .venv and install bipedga with its test extras
 
-demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 31 generations), plot it, replay and film its champion
+demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 80 generations), plot it, replay and film its champion
 	$(BIN)/bipedga evolve experiments/quick.yaml --out runs/quick --overwrite
 	$(BIN)/bipedga plot runs/quick --out runs/quick/figures
 	@echo
-	@echo "The champion of 31 generations at the paper's population (results/README.md, section 7),"
+	@echo "The champion of 80 generations at the paper's population (results/README.md, section 34),"
 	@echo "re-run for 5000 steps (2.5 times its evaluation) and filmed at twice real time:"
 	$(BIN)/bipedga replay runs/quick/best.h5 --steps 5000 --video runs/quick/walker.mp4 --speed 2 --size 480x360
 	@echo "Figures: runs/quick/figures/   Video: runs/quick/walker.mp4"

@@ -29,17 +29,18 @@ def standing(controller: Controller | str = Controller.decoupled) -> np.ndarray:
     return np.concatenate(blocks)
 
 
-#: A decoupled genome that walks for 5000 steps under bipedga's defaults (25.7 ul, 106 and 103
-#: touch-downs, hips in anti-phase at τ_max 60; it was found at τ_max 45, where it walks 21.2 ul).
-#: Found by results/existence_search.py (CMA-ES, seed 1, 42 iterations) from a champion of
-#: screen 1 that walked 10.5 ul before falling at step 2395; genes in [-1, 1] with 2 decimals, as
-#: the paper's GA holds them. Also stored as a champion file, results/existence/walker.h5 (and,
-#: under the τ_max-45 spec it was found on, results/existence/walker_tau45.h5).
+#: A decoupled genome that walks for 5000 steps under bipedga's defaults (27.8 ul, 32 and 31
+#: touch-downs, hips 2.92 rad apart; 111.8 ul in 20000 steps, and in 20 of 20 re-runs perturbed
+#: by 1e-9, results/survival.py). Found by the paper's GA under these defaults: the final champion
+#: of results/decoupled's replicate 0 (seed 2003, population 200, 300 generations, weight = gene).
+#: The walker shipped before the defaults changed on 2026-12-20 (weight = gene x 3, torque 60),
+#: found by results/existence_search.py (CMA-ES) from a screen-1 champion, is kept with its own
+#: spec as results/existence/walker_w3_tau60.h5. Also stored as results/existence/walker.h5.
 EXISTENCE_WALKER = (
-    1.00, -0.36, -0.07, -0.78, 0.21, 0.21, 0.89, 0.19, 0.39, -0.46, -0.48, 0.99, 0.06, -0.75, -0.05, -0.93,
-    0.90, 0.28, 0.68, 0.86, -0.57, 0.89, 0.56, -0.92, -0.64, -0.54, 0.61, -0.58, -0.95, 1.00, 0.98, 0.31,
-    -0.79, -0.85, -0.71, 0.50, 0.76, 0.72, -0.01, 0.36, 0.64, 0.47, -0.85, -0.27, 0.23, -0.05, 0.06, -0.38,
-    0.24, 0.42, 1.00, -0.09, -0.25, -0.55, -0.76, -0.74, 0.63, -0.36, -0.21, 0.60,
+    0.95, 0.06, 0.54, -0.83, -0.83, 0.23, -0.08, -0.78, -0.24, 0.54, -0.38, -0.57, 0.93, -0.28, 0.98, -0.51,
+    0.14, 0.94, 0.64, 0.67, 0.49, 0.75, 0.35, 0.62, 0.68, -0.07, -0.94, -0.39, 0.54, -0.35, 0.09, 0.98,
+    -0.76, 0.12, 0.98, 0.95, -0.55, -0.30, 0.38, 0.46, 0.04, 0.77, 0.80, 0.76, -0.61, -0.17, 0.64, -0.85,
+    0.99, 0.94, 0.86, -0.13, 0.28, -0.60, 0.54, -0.39, 0.35, -0.04, -0.43, 0.96,
 )
 
 

@@ -23,8 +23,8 @@ def test_the_existence_walker_walks_5000_steps_under_the_defaults():
     gait = analysis.analyse(r.trajectory, r.stop_name)
     assert gait.stable, gait.unstable_because
     assert gait.distance > 15.0  # ul in 5000 steps: the paper's decoupled mean was 15.6
-    assert min(gait.touchdowns) >= 40
-    # The hips swing nearer anti-phase than in phase (2.35 rad apart under torsional friction 0.2, 3.0 without).
+    assert min(gait.touchdowns) >= 25  # the paper's small, slow steps: 32 and 31 touch-downs in 40 s
+    # The hips swing nearer anti-phase than in phase (2.92 rad apart).
     assert abs(gait.phase_difference - np.pi) < np.pi / 2
     ok, facts = check(r.trajectory, r.stop_name, 5000)
     assert ok, facts

@@ -81,19 +81,19 @@
     <parent link="waist"/><child link="left_hip_socket"/>
     <origin xyz="0 0.8 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.261799" upper="0.261799" effort="60" velocity="100"/>
+    <limit lower="-0.261799" upper="0.261799" effort="75" velocity="100"/>
   </joint>
   <joint name="left_hip_pitch" type="revolute">
     <parent link="left_hip_socket"/><child link="left_upper_leg"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.448799" upper="0.448799" effort="60" velocity="100"/>
+    <limit lower="-0.448799" upper="0.448799" effort="75" velocity="100"/>
   </joint>
   <joint name="left_knee" type="revolute">
     <parent link="left_upper_leg"/><child link="left_knee_socket"/>
     <origin xyz="0 0 -1.6" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.570796" upper="0" effort="60" velocity="100"/>
+    <limit lower="-1.570796" upper="0" effort="75" velocity="100"/>
   </joint>
   <joint name="left_shank" type="fixed">
     <parent link="left_knee_socket"/><child link="left_lower_leg"/>
@@ -154,19 +154,19 @@
     <parent link="waist"/><child link="right_hip_socket"/>
     <origin xyz="0 -0.8 0" rpy="0 0 0"/>
     <axis xyz="-1 0 0"/>
-    <limit lower="-0.261799" upper="0.261799" effort="60" velocity="100"/>
+    <limit lower="-0.261799" upper="0.261799" effort="75" velocity="100"/>
   </joint>
   <joint name="right_hip_pitch" type="revolute">
     <parent link="right_hip_socket"/><child link="right_upper_leg"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.448799" upper="0.448799" effort="60" velocity="100"/>
+    <limit lower="-0.448799" upper="0.448799" effort="75" velocity="100"/>
   </joint>
   <joint name="right_knee" type="revolute">
     <parent link="right_upper_leg"/><child link="right_knee_socket"/>
     <origin xyz="0 0 -1.6" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.570796" upper="0" effort="60" velocity="100"/>
+    <limit lower="-1.570796" upper="0" effort="75" velocity="100"/>
   </joint>
   <joint name="right_shank" type="fixed">
     <parent link="right_knee_socket"/><child link="right_lower_leg"/>

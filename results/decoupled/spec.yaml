@@ -1,4 +1,4 @@
-name: decoupled [physics.spinning_friction=0.2]
+name: decoupled [network.weight_scale=1]
 controller: decoupled
 body:
   segment_length: 1.6
@@ -28,7 +28,7 @@ body:
 actuator:
   kp: 3.0
   output_map: range
-  max_torque: 60.0
+  max_torque: 75.0
 physics:
   time_step: 0.008
   gravity: 9.8
@@ -38,8 +38,10 @@ physics:
   linear_damping: 0.04
   angular_damping: 0.04
   solver_iterations: 50
+  solver_residual_threshold: 1.0e-07
   merge_fixed_links: true
   cone_friction: true
+  constraint_solver: si
 episode:
   steps: 2000
   initial_command_steps: 10
@@ -48,9 +50,12 @@ episode:
   airborne_check_from: 10
   fitness: rearmost
   touch_tolerance: 0.001
+  sensor_noise: 0.0
+  sensor_noise_seed: 0
+  sensor_noise_redraw: false
 network:
-  weight_scale: 3.0
-  position_input_scale: 1.0
+  weight_scale: 1.0
+  position_input_scale: 0.001
   heading_input: magnitude
 ga:
   population: 200
