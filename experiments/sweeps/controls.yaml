@@ -1,13 +1,16 @@
 # The paper's controls under the defaults chosen by issue 13 (results/README.md): the monolithic
 # network of ref. [9], two shared-weight networks that each see both legs (the Discussion's
 # "both sides"), and the decoupled network with explicit contralateral connections. Do walkers
-# need the decoupling, or do the other wirings walk as often? Control: results/decoupled
-# (screen 15b, whose first 60 generations are generation for generation this budget).
-# Seed 2003, population 200, 6 replicates, 60 of the paper's 300 generations.
+# need the decoupling, or do the other wirings walk as often?
+# Seed 2003, population 200, 6 replicates, 150 of the paper's 300 generations: under weight = gene
+# (the default since 2026-12-20) the first 50-55 generations are the airborne plateau (results/README.md
+# section 32), so 60 would measure the plateau rather than the wiring. Control: results/decoupled's
+# run at generation 150 (its evolution files, runs/ext/dec_w1_300, classed by results/champions_at.py
+# at 149: 6 of 6 walk 5000 steps).
 #   bipedga sweep experiments/sweeps/controls.yaml --out runs/sweeps/controls
 base: ../decoupled.yaml
 grid:
   controller: [monolithic, both_sides, coupled]
 overrides:
-  ga: {generations: 60}
+  ga: {generations: 150}
 rerun_steps: 5000
