@@ -557,8 +557,10 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
         # the handler only when this (the main) thread next executes, which an unbounded wait
         # would put off until the whole sweep is done.
         pending = set(futures)
-        while pending and not any(f.exception() is not None for f in futures if f.done()):
-            _, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
+        while pending:
+            done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
+            if any(f.exception() is not None for f in done):
+                break
         for f in futures:  # the first failure in the sweep's order
             if f.done() and f.exception() is not None:
                 raise f.exception()

@@ -21,14 +21,14 @@ import argparse
 import math
 
 import numpy as np
-from walker_check import parse_sets  # this folder's --set parser
+from survival import twin_spec  # one twin's world: the spec with angle-sensor noise
+from walker_check import champion_runs, parse_sets  # this folder's champion loop and --set parser
 
 from bipedga import episode
 from bipedga.body import build_urdf, morphology_from_genes
 from bipedga.episode import fall_height, yaw_of
 from bipedga.sim import World
-from bipedga.spec import Spec, spec_from_text
-from bipedga.store import read_champion
+from bipedga.spec import Spec
 
 EPS = 1e-9
 # (hip pitch amplitude rad, hip roll amplitude rad, Hz, roll phase): three gaits that complete
@@ -64,7 +64,7 @@ def open_loop_walk(spec: Spec, gait: tuple[float, float, float, float], eps: flo
 
 def champion_walk(spec: Spec, genome: np.ndarray, eps: float, steps: int) -> np.ndarray:
     if eps:
-        spec = spec.with_overrides(episode={"sensor_noise": eps, "sensor_noise_seed": 5, "sensor_noise_redraw": False})
+        spec = twin_spec(spec, eps, 5)
     return np.asarray(episode.evaluate(spec, genome, record=True, steps=steps).trajectory["waist_position"])
 
 
@@ -91,13 +91,9 @@ def main() -> None:
         for g in OPEN_LOOP_GAITS:
             a, b = open_loop_walk(spec, g, 0.0, args.steps), open_loop_walk(spec, g, EPS, args.steps)
             print(report(f"open loop {tuple(round(v, 2) for v in g)}", a, b, spec.physics.time_step), flush=True)
-    for path in args.champions:
-        champ = read_champion(path, with_trajectory=False)
-        spec = spec_from_text(champ.spec_text, source=path)
-        if changes:
-            spec = spec.with_overrides(**changes)
+    for path, champ, spec in champion_runs(args.champions, changes):
         a, b = champion_walk(spec, champ.genome, 0.0, args.steps), champion_walk(spec, champ.genome, EPS, args.steps)
-        print(report(path, a, b, spec.physics.time_step), flush=True)
+        print(report(str(path), a, b, spec.physics.time_step), flush=True)
 
 
 if __name__ == "__main__":
