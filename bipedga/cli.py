@@ -293,8 +293,11 @@ def plot(
     from bipedga.plots import plot_run
 
     _check_count("--steps", steps, 1, "episode.steps")
-    for path in plot_run(run_dir, out, fmt, steps=steps, progress=_loading):
+    written = plot_run(run_dir, out, fmt, steps=steps, progress=_loading)
+    for path in written:
         console.print(f"wrote {path}", highlight=False)
+    if "fitness" not in {p.stem for p in written}:
+        console.print(f"no fitness.{fmt}: {run_dir} keeps champion files only (no evolution.h5)", highlight=False)
 
 
 @app.command()
@@ -324,6 +327,12 @@ def compare(
     run_dirs: list[Path] = typer.Argument(..., metavar="RUN_DIR...", help="Two or more run directories, one per condition."),
     steps: int = typer.Option(5000, "--steps", "-n", help="Steps to re-run each champion (the paper used 5000)."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Where compare.md, compare.csv and compare.png go."),
+    walkers_only: bool = typer.Option(False, "--walkers-only",
+                                      help="Measure only the champions that are stable walkers in the re-run (a fall's "
+                                           "heading and phase measure the fall); the stable count still covers every replicate."),
+    labels: Optional[list[str]] = typer.Option(None, "--label", "-l",
+                                               help="Name of a condition in the tables and figure, once per RUN_DIR "
+                                                    "in order (default: the spec's name)."),
 ) -> None:
     """Statistics across conditions: Mann-Whitney U and effect size on each metric of the replicates' champions."""
     from bipedga import compare as cp
@@ -333,7 +342,11 @@ def compare(
     _check_count("--steps", steps, 1, "episode.steps")
     if len(run_dirs) < 2:
         raise BipedgaError("compare needs at least two run directories")
-    conditions = [cp.load_condition(d, steps=steps, progress=_loading) for d in run_dirs]
+    if labels and len(labels) != len(run_dirs):
+        raise BipedgaError(f"--label given {len(labels)} times for {len(run_dirs)} run directories; give one per RUN_DIR")
+    conditions = [cp.load_condition(d, steps=steps, progress=_loading, walkers_only=walkers_only) for d in run_dirs]
+    for c, label in zip(conditions, labels or []):
+        c.name = label
     names = [c.name for c in conditions]
     for c in conditions:  # two runs of one spec name are told apart by their folders
         if names.count(c.name) > 1:

@@ -5,6 +5,10 @@ Each run directory is one condition; each of its replicates contributes one cham
 conditions and every metric: the two-sided Mann-Whitney U test (scipy) and the rank-biserial
 correlation r = 2U/(n_a n_b) - 1 (Cliff's delta): +1 when every replicate of A beats every
 replicate of B, 0 for no difference, -1 the reverse.
+
+With `walkers_only`, the metrics are taken over the replicates whose champion is a stable walker
+in the re-run: the paper's gait comparisons (straightness, phase) are about its walkers, and a
+fall's heading or phase measures the fall. The stable count still covers every replicate.
 """
 
 from __future__ import annotations
@@ -24,6 +28,10 @@ METRICS: dict[str, tuple[str, object]] = {
     "final_fitness": ("best fitness at the last generation (ul)", lambda r: r.champion.fitness),
     "distance": ("re-run distance (ul)", lambda r: r.distance),
     "heading_deviation": ("max |heading| during the re-run (rad)", lambda r: r.analysis.max_abs_yaw),
+    # the paper's "more or less straight" trajectories (its Figs 10, 15), as a number: how far the
+    # waist ends up sideways per ul it went forward (0 for a straight path; undefined without progress)
+    "drift_per_distance": ("|sideways drift| per ul forward", lambda r: abs(r.analysis.lateral_drift) / r.distance
+                           if r.distance > 0 else math.nan),
     "phase_difference": ("left/right hip pitch phase difference (rad)", lambda r: r.analysis.phase_difference),
 }
 
@@ -35,6 +43,8 @@ class Condition:
     values: dict[str, np.ndarray]  # metric -> one value per replicate
     stable: int
     replicates: int
+    walkers_only: bool = False  # values cover only the stable walkers
+
 
 
 @dataclass
@@ -49,15 +59,16 @@ class PairTest:
     effect: float  # rank-biserial correlation, A relative to B
 
 
-def condition_from_runs(name: str, run_dir: Path, runs: list[ReplicateRun]) -> Condition:
-    values = {m: np.array([float(get(r)) for r in runs]) for m, (_, get) in METRICS.items()}
-    return Condition(name, Path(run_dir), values, sum(r.analysis.stable for r in runs), len(runs))
+def condition_from_runs(name: str, run_dir: Path, runs: list[ReplicateRun], walkers_only: bool = False) -> Condition:
+    measured = [r for r in runs if r.analysis.stable] if walkers_only else runs
+    values = {m: np.array([float(get(r)) for r in measured]) for m, (_, get) in METRICS.items()}
+    return Condition(name, Path(run_dir), values, sum(r.analysis.stable for r in runs), len(runs), walkers_only)
 
 
-def load_condition(run_dir: Path, steps: int = 5000, progress=None) -> Condition:
+def load_condition(run_dir: Path, steps: int = 5000, progress=None, walkers_only: bool = False) -> Condition:
     runs = load_run(run_dir, steps=steps, progress=progress, champions_only=True)
     name = runs[0].spec.name if runs else Path(run_dir).name
-    return condition_from_runs(name, run_dir, runs)
+    return condition_from_runs(name, run_dir, runs, walkers_only)
 
 
 def pair_test(metric: str, a: Condition, b: Condition) -> PairTest:
@@ -107,8 +118,10 @@ def write_outputs(conditions: list[Condition], tests: list[PairTest], out_dir: P
         return "\n".join(["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
                          + ["| " + " | ".join(r) + " |" for r in body])
 
+    over = ("the stable walkers among the replicates' champions (the medians and tests too)"
+            if any(c.walkers_only for c in conditions) else "the replicates' champions")
     text = ("# Conditions compared\n\n" + md(sh, summary_rows(conditions)) +
-            "\n\nTwo-sided Mann-Whitney U on the replicates' champions; effect r = 2U/(n_A n_B) - 1 "
+            f"\n\nTwo-sided Mann-Whitney U on {over}; effect r = 2U/(n_A n_B) - 1 "
             "(+1: every A above every B).\n\n" + md(HEADER, table_rows(tests)) + "\n")
     md_path, csv_path = out_dir / "compare.md", out_dir / "compare.csv"
     md_path.write_text(text)

@@ -278,11 +278,13 @@ def plot_run(run_dir: Path, out_dir: Path | None = None, fmt: str = "png", steps
     """Write every figure for the run in `run_dir` into `out_dir` (default RUN_DIR/figures); returns the files.
 
     With `steps`, the champions are replayed (and checked) for that many steps first, as the paper did for 5000.
+    A directory of champion files alone (results/ keeps finished runs so) gets every figure but the
+    fitness curves, which need the evolution files.
     """
     if fmt not in FORMATS:
         raise BipedgaError(f"--format must be one of {', '.join(FORMATS)}, got {fmt!r}")
     run_dir = Path(run_dir)
-    runs = load_run(run_dir, steps=steps, progress=progress)
+    runs = load_run(run_dir, steps=steps, progress=progress, champions_only=True)
     out_dir = Path(out_dir) if out_dir is not None else run_dir / "figures"
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -290,7 +292,8 @@ def plot_run(run_dir: Path, out_dir: Path | None = None, fmt: str = "png", steps
         raise BipedgaError(f"{out_dir}: cannot create the figure directory: {exc.strerror or exc}") from None
     best = best_replicate(runs)
     title = f"{best.spec.name} ({best.spec.controller.value})"
-    figures = [(name, fn(runs, title)) for name, fn in _RUN_FIGURES.items()]
+    evolved = all(r.evolution is not None for r in runs)
+    figures = [(name, fn(runs, title)) for name, fn in _RUN_FIGURES.items() if evolved or name != "fitness"]
     figures += [(name, fn(best, title)) for name, fn in _BEST_FIGURES.items()]
     written = []
     for name, fig in figures:
@@ -326,7 +329,9 @@ def compare_figure(conditions, metrics: dict[str, tuple[str, object]]) -> Figure
         ax.set_xticks(range(1, len(conditions) + 1), [c.name for c in conditions], rotation=30, ha="right")
         ax.set_title(label, fontsize=9)
         ax.grid(axis="y", alpha=0.3)
-    fig.suptitle("champions of each replicate, by condition")
+    walkers = any(c.walkers_only for c in conditions)
+    fig.suptitle("stable walkers among the replicates' champions, by condition" if walkers
+                 else "champions of each replicate, by condition")
     return fig
 
 

@@ -7,6 +7,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import imageio.v3 as iio
 import numpy as np
 import pytest
 from scipy.stats import mannwhitneyu
@@ -16,6 +17,7 @@ from bipedga import evolve
 from bipedga import robustness as rb
 from bipedga.errors import BipedgaError
 from bipedga.executor import InlineExecutor, LocalExecutor
+from bipedga.plots import FIGURES, plot_run
 from bipedga.replay import load_champion, load_run
 from bipedga.report import build_report
 
@@ -46,7 +48,7 @@ def test_condition_values_are_the_replicates_champions(two_conditions):
 
 def test_report_and_compare_read_a_directory_of_champion_files_as_its_run(two_conditions, tmp_path):
     """results/ keeps finished runs as champion files only (replicate-NN/best.h5 and spec.yaml): report
-    and compare give the same numbers from those as from the run; plot, which draws fitness curves, refuses."""
+    and compare give the same numbers from those as from the run; plot draws all but the fitness curves."""
     light = []
     for run in two_conditions:
         d = tmp_path / run.name
@@ -63,6 +65,9 @@ def test_report_and_compare_read_a_directory_of_champion_files_as_its_run(two_co
         [dict(r.rows()) for r in build_report(light, steps=300)]
     with pytest.raises(BipedgaError, match="evolution.h5"):
         load_run(light[0])
+    figures = plot_run(light[0], tmp_path / "figs", steps=300)  # all but the fitness curves
+    assert [p.stem for p in figures] == [f for f in FIGURES if f != "fitness"]
+    assert all(iio.imread(p).ndim == 3 for p in figures)
 
 
 def test_pair_test_matches_scipy_and_effect_size_has_the_right_sign():
@@ -95,6 +100,49 @@ def test_compare_needs_two_runs(two_conditions, bipedga_exe):
     assert res.returncode == 1
     assert "at least two run directories" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+RESULTS = Path(__file__).resolve().parents[1] / "results" / "decoupled"
+
+
+@pytest.fixture(scope="module")
+def walker_and_faller(tmp_path_factory) -> Path:
+    """A run of two shipped champions: results/decoupled replicate 0 walks 5000 steps, replicate 5 falls at step 2463."""
+    d = tmp_path_factory.mktemp("mixed")
+    for i, rep in enumerate(("replicate-00", "replicate-05")):
+        (d / f"replicate-{i:02d}").mkdir()
+        shutil.copy(RESULTS / rep / "best.h5", d / f"replicate-{i:02d}" / "best.h5")
+    shutil.copy(RESULTS / "spec.yaml", d / "spec.yaml")
+    return d
+
+
+def test_walkers_only_measures_the_walkers_and_counts_every_replicate(walker_and_faller):
+    every = cp.load_condition(walker_and_faller, steps=3000)
+    walkers = cp.load_condition(walker_and_faller, steps=3000, walkers_only=True)
+    assert (every.stable, every.replicates) == (walkers.stable, walkers.replicates) == (1, 2)
+    assert all(len(v) == 2 for v in every.values.values())
+    assert all(len(v) == 1 for v in walkers.values.values())
+    walker = int(np.argmax(every.values["distance"]))  # the walker goes further than the faller
+    assert every.values["distance"][walker] > 10.0
+    for m in cp.METRICS:
+        np.testing.assert_array_equal(walkers.values[m], every.values[m][[walker]])
+    drift = walkers.values["drift_per_distance"][0]
+    assert 0.0 <= drift < 1.0  # sideways drift per ul forward of a walker
+
+
+def test_compare_command_labels_conditions_and_says_walkers_only(walker_and_faller, two_conditions, tmp_path, bipedga_exe):
+    out = tmp_path / "cmp"
+    res = subprocess.run([str(bipedga_exe), "compare", str(walker_and_faller), str(two_conditions[0]), "--steps", "300",
+                          "--walkers-only", "--label", "shipped", "--label", "tiny", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    text = (out / "compare.md").read_text()
+    assert "| shipped | 2 |" in text and "| tiny | 3 |" in text
+    assert "on the stable walkers" in text
+    bad = subprocess.run([str(bipedga_exe), "compare", str(walker_and_faller), str(two_conditions[0]), "--label", "one"],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 1 and "--label given 1 times for 2 run directories" in bad.stderr
+    assert "Traceback" not in bad.stderr
 
 
 def test_robustness_trials_are_deterministic_and_disturb_as_asked(two_conditions, make_spec):

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import shutil
 import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from bipedga import analysis, episode, handmade
+from bipedga.errors import BipedgaError
 from bipedga.spec import Spec, spec_from_text
 from bipedga.store import read_champion
 
@@ -100,3 +103,28 @@ def test_divergence_open_loop_twins_start_together_and_part():
     gap = np.linalg.norm(a - nudged, axis=1)
     assert not gap[:50].any() and 0 < gap[100] < 1e-8
     assert gap[699] > 100 * gap[100]
+
+
+def test_relabel_renames_a_run_without_touching_its_results(tmp_path):
+    """results/relabel.py rewrites only the spec name: the genome, the stored evaluation and the
+    science hash stay; a damaged champion file stops it before anything is written."""
+    from relabel import main as relabel
+
+    run = tmp_path / "run"
+    (run / "replicate-00").mkdir(parents=True)
+    shutil.copy(REPO / "results" / "decoupled" / "spec.yaml", run / "spec.yaml")
+    shutil.copy(REPO / "results" / "decoupled" / "replicate-00" / "best.h5", run / "replicate-00" / "best.h5")
+    before = read_champion(run / "replicate-00" / "best.h5")
+    assert relabel([str(run), "renamed"]) == 0
+    after = read_champion(run / "replicate-00" / "best.h5")
+    assert spec_from_text(after.spec_text).name == "renamed" and (run / "spec.yaml").read_text().startswith("name: renamed")
+    assert spec_from_text(after.spec_text).science_hash() == spec_from_text(before.spec_text).science_hash()
+    assert np.array_equal(after.genome, before.genome) and after.fitness == before.fitness
+    assert all(np.array_equal(after.trajectory[k], before.trajectory[k]) for k in before.trajectory)
+    (run / "replicate-01").mkdir()
+    (run / "replicate-01" / "best.h5").write_bytes(b"not HDF5")
+    spec_text = (run / "spec.yaml").read_text()
+    with pytest.raises(BipedgaError, match="best.h5"):
+        relabel([str(run), "again"])
+    assert (run / "spec.yaml").read_text() == spec_text
+    assert spec_from_text(read_champion(run / "replicate-00" / "best.h5").spec_text).name == "renamed"

@@ -1,4 +1,4 @@
-name: decoupled [network.weight_scale=1]
+name: decoupled
 controller: decoupled
 body:
   segment_length: 1.6

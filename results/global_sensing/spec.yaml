@@ -1,4 +1,4 @@
-name: global_sensing [network.weight_scale=1]
+name: global_sensing
 controller: global_sensing
 body:
   segment_length: 1.6
