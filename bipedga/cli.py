@@ -399,10 +399,11 @@ def robustness(
     finally:
         executor.close()
     table = Table(title=f"{champion}: robustness over {steps} steps (seed {seed})")
-    for col in ("test", "level", "survived", "fraction", "mean distance (ul)"):
+    for col in ("test", "level", "survived", "fraction", "still walking", "mean distance (ul)"):
         table.add_column(col, justify="right")
     for r in rows:
-        table.add_row(r.test, f"{r.level:g}", f"{r.survived}/{r.trials}", f"{r.fraction:.2f}", f"{r.mean_distance:.3f}")
+        table.add_row(r.test, f"{r.level:g}", f"{r.survived}/{r.trials}", f"{r.fraction:.2f}", f"{r.walking}/{r.trials}",
+                      f"{r.mean_distance:.3f}")
     console.print(table)
     out_dir = out if out is not None else champion.parent
     try:
@@ -410,9 +411,9 @@ def robustness(
         csv_path = out_dir / "robustness.csv"
         with open(csv_path, "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["test", "level", "trials", "survived", "fraction", "mean_distance_ul"])
+            w.writerow(["test", "level", "trials", "survived", "fraction", "mean_distance_ul", "walking"])
             for r in rows:
-                w.writerow([r.test, r.level, r.trials, r.survived, r.fraction, r.mean_distance])
+                w.writerow([r.test, r.level, r.trials, r.survived, r.fraction, r.mean_distance, r.walking])
     except OSError as exc:
         raise BipedgaError(f"{out_dir}: cannot write robustness results: {exc.strerror or exc}") from None
     png = save_figure(robustness_figure(rows, f"{champ.controller}: {champion}", rb.UNITS), out_dir / "robustness.png")

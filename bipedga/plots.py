@@ -336,13 +336,14 @@ def compare_figure(conditions, metrics: dict[str, tuple[str, object]]) -> Figure
 
 
 def robustness_figure(rows, title: str, units: dict[str, str]) -> Figure:
-    """Survival fraction against disturbance level, one panel per test."""
+    """Fractions surviving and still walking against disturbance level, one panel per test."""
     tests = list(dict.fromkeys(r.test for r in rows))
     fig = _figure(3.3 * len(tests), 3.6)
     axes = fig.subplots(1, len(tests), squeeze=False)[0]
     for ax, test in zip(axes, tests):
         rs = [r for r in rows if r.test == test]
-        ax.plot([r.level for r in rs], [r.fraction for r in rs], "o-", color="tab:blue")
+        ax.plot([r.level for r in rs], [r.fraction for r in rs], "o-", color="tab:blue", label="survived")
+        ax.plot([r.level for r in rs], [r.walking / r.trials for r in rs], "s--", color="tab:green", label="still walking")
         for r in rs:
             ax.annotate(f"{r.survived}/{r.trials}", (r.level, r.fraction), textcoords="offset points",
                         xytext=(0, 6), ha="center", fontsize=7)
@@ -350,7 +351,8 @@ def robustness_figure(rows, title: str, units: dict[str, str]) -> Figure:
         ax.set_xlabel(units.get(test, "level"))
         ax.set_title(test.replace("_", " "))
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("fraction surviving the whole re-run")
+    axes[0].set_ylabel("fraction of trials")
+    axes[0].legend(fontsize=7, loc="lower left")
     fig.suptitle(title)
     return fig
 

@@ -1,7 +1,10 @@
 """Robustness tests the paper's Discussion asks for: pushes, sensor noise and slopes, survival per level.
 
 Each trial re-runs a champion for `steps` steps (5000 by default, the paper's re-run length)
-with one disturbance; a trial is survived when the run completes without an early stop.
+with one disturbance; a trial is survived when the run completes without an early stop, and
+is still walking when it also passes the stable-walker test of bipedga.analysis (alternating
+steps and forward speed in its final part): a biped that stops and stands survives, but does
+not walk.
 Lateral (y) and frontal (x) pushes are single-step forces on the waist giving the stated
 impulse, at a time drawn uniformly over the run after the first second (so at random gait
 phases); sensor noise is Gaussian on the scaled joint-angle sensors, fresh every step; a
@@ -15,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bipedga.analysis import analyse
 from bipedga.episode import COMPLETED, Disturbance, evaluate
 from bipedga.executor import Executor
 from bipedga.spec import Spec
@@ -68,11 +72,12 @@ def make_trials(spec: Spec, steps: int, trials: int, seed: int,
 
 
 def run_trials(spec: Spec, genome: np.ndarray, steps: int, trials: list[Trial]) -> np.ndarray:
-    """(n, 3): survived (0/1), distance, steps run; a picklable unit of work for executors."""
-    out = np.zeros((len(trials), 3))
+    """(n, 4): survived (0/1), distance, steps run, still walking (0/1); a picklable unit of work for executors."""
+    out = np.zeros((len(trials), 4))
     for i, t in enumerate(trials):
-        r = evaluate(spec, genome, steps=steps, disturbance=t.disturbance)
-        out[i] = (r.stop_reason == COMPLETED, r.fitness, r.steps)
+        r = evaluate(spec, genome, record=True, steps=steps, disturbance=t.disturbance)
+        completed = r.stop_reason == COMPLETED
+        out[i] = (completed, r.fitness, r.steps, completed and analyse(r.trajectory, r.stop_name).stable)
     return out
 
 
@@ -83,6 +88,7 @@ class RobustnessRow:
     trials: int
     survived: int
     mean_distance: float
+    walking: int  # of the survivors, those still stable walkers at the end
 
     @property
     def fraction(self) -> float:
@@ -102,5 +108,5 @@ def robustness(spec: Spec, genome: np.ndarray, executor: Executor, steps: int = 
     out = []
     for (test, level), rs in rows.items():
         rs = np.array(rs)
-        out.append(RobustnessRow(test, level, len(rs), int(rs[:, 0].sum()), float(rs[:, 1].mean())))
+        out.append(RobustnessRow(test, level, len(rs), int(rs[:, 0].sum()), float(rs[:, 1].mean()), int(rs[:, 3].sum())))
     return out

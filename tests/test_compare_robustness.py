@@ -174,6 +174,19 @@ def test_robustness_is_identical_inline_and_on_workers_and_hard_pushes_topple(tw
     by = {(r.test, r.level): r for r in inline}
     assert by[("frontal_push", 0.0)].survived == 2  # the tiny run's champion survives 300 undisturbed steps
     assert by[("frontal_push", 400.0)].survived == 0  # a shove of 400 um ul/s (about 57 ul/s) topples it
+    assert [r.walking for r in inline] == [r.walking for r in pooled]
+
+
+def test_robustness_tells_walking_on_from_surviving_by_standing(two_conditions):
+    """A trial walks on only if it completes and still passes the stable-walker test: a shipped
+    walker does undisturbed; the tiny run's champion completes 300 steps without walking."""
+    levels = {"frontal_push": (0.0,)}
+    walker, spec = load_champion(RESULTS / "replicate-00" / "best.h5")
+    row = rb.robustness(spec, walker.genome, InlineExecutor(), steps=2000, trials=1, levels=levels)[0]
+    assert (row.survived, row.walking) == (1, 1)
+    tiny, tiny_spec = load_champion(two_conditions[0] / "best.h5")
+    row = rb.robustness(tiny_spec, tiny.genome, InlineExecutor(), steps=300, trials=1, levels=levels)[0]
+    assert (row.survived, row.walking) == (1, 0)
 
 
 def test_robustness_command_writes_csv_and_figure(two_conditions, tmp_path, bipedga_exe):
@@ -184,4 +197,5 @@ def test_robustness_command_writes_csv_and_figure(two_conditions, tmp_path, bipe
     rows = list(csv.DictReader((out / "robustness.csv").read_text().splitlines()))
     assert {r["test"] for r in rows} == set(rb.TESTS)
     assert all(0.0 <= float(r["fraction"]) <= 1.0 for r in rows)
+    assert all(0 <= int(r["walking"]) <= int(r["survived"]) for r in rows)
     assert (out / "robustness.png").stat().st_size > 10_000
