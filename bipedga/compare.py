@@ -46,7 +46,6 @@ class Condition:
     walkers_only: bool = False  # values cover only the stable walkers
 
 
-
 @dataclass
 class PairTest:
     metric: str
