@@ -19,15 +19,16 @@ from pathlib import Path
 import yaml
 
 from bipedga import store
-from bipedga.spec import load_spec, parse_spec
+from bipedga.spec import load_spec, spec_from_text
 
 
 def renamed(spec_text: str, name: str) -> str:
+    # hashed as replay reads a stored spec (spec_from_text: the legacy fields it predates filled in)
+    old = spec_from_text(spec_text, source="stored spec").science_hash()
     data = yaml.safe_load(spec_text)
-    old = parse_spec(data, source="stored spec").science_hash()
     data["name"] = name
     text = yaml.safe_dump(data, sort_keys=False)
-    if parse_spec(yaml.safe_load(text), source="relabelled spec").science_hash() != old:
+    if spec_from_text(text, source="relabelled spec").science_hash() != old:
         raise SystemExit(f"relabel: the science hash would change for {name!r}; nothing written")
     return text
 
