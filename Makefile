@@ -27,10 +27,10 @@ test: $(STAMP)  ## run the whole test suite
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)
-	$(BIN)/ruff check bipedga tests benchmarks results
+	$(BIN)/ruff check bipedga tests benchmarks studies
 
 bench: $(STAMP)  ## throughput benchmark: ratios against the bare physics
-	$(BIN)/python benchmarks/throughput.py
+	$(BIN)/python -m benchmarks.throughput
 
 clean:
 	rm -rf $(VENV) runs .pytest_cache

@@ -8,7 +8,7 @@ shared machine:
    sinusoids that walk the whole episode, and the motor commands logged from the evaluations
    of the benchmark's full-episode genomes, each replayed on the setting it was logged on.
    Settings alternate within every round; each figure is the median over rounds.
-2. Open-loop gaits (results/open_loop_sinusoids.py's grid) at tau_max 20, 30, 45: how many
+2. Open-loop gaits (studies/open_loop_sinusoids.py's grid) at tau_max 20, 30, 45: how many
    complete 2000 steps, the best distance, and the change of each gait's distance.
 3. Random genomes (as generation 0 makes them), decoupled and global sensing, paper episodes:
    the stop reasons, and any episode unstable under a setting that was not under the previous one.
@@ -17,7 +17,6 @@ shared machine:
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import itertools
 import math
 import time
@@ -26,24 +25,17 @@ from pathlib import Path
 
 import numpy as np
 
+from benchmarks import throughput
 from bipedga import controller as ctl
 from bipedga import episode
 from bipedga.body import build_urdf, morphology_from_genes
 from bipedga.sim import World
 from bipedga.spec import Spec
+from studies import open_loop_sinusoids as open_loop
 
 HERE = Path(__file__).resolve().parent
 
 
-def _load(path: Path, name: str):
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-throughput = _load(HERE / "throughput.py", "throughput")
-open_loop = _load(HERE.parent / "results" / "open_loop_sinusoids.py", "open_loop_sinusoids")
 
 #: The engine settings compared; "previous" is every run stored before issue 14.
 SETTINGS: dict[str, dict] = {
@@ -175,7 +167,7 @@ def main() -> None:
     for name in names:
         print(f"   {name:24s} {us[name]:6.1f} us   vs previous {us[name] / us['previous']:.3f}")
 
-    print("\n2. Open-loop hip sinusoids (results/open_loop_sinusoids.py grid, 72 gaits):")
+    print("\n2. Open-loop hip sinusoids (studies/open_loop_sinusoids.py grid, 72 gaits):")
     grids = {name: open_loop_grid(name, taus) for name in names}
     for tau in taus:
         old = grids["previous"][tau]

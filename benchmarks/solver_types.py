@@ -13,20 +13,17 @@ fitness bit for bit.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 
+from benchmarks.physics_settings import TIMING_GAITS, gait_us_per_step
+from bipedga import episode
+from bipedga.sim import World
+from bipedga.spec import Spec, spec_from_text
+from bipedga.store import read_champion
+
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "benchmarks"))
-
-from physics_settings import TIMING_GAITS, gait_us_per_step  # noqa: E402
-
-from bipedga import episode  # noqa: E402
-from bipedga.sim import World  # noqa: E402
-from bipedga.spec import Spec, spec_from_text  # noqa: E402
-from bipedga.store import read_champion  # noqa: E402
 
 SOLVERS = {"SI (default)": "si", "MLCP PGS": "mlcp_pgs", "MLCP Dantzig": "mlcp_dantzig"}  # physics.constraint_solver
 CHAMPIONS = ["results/existence/walker.h5"] + [f"results/decoupled/replicate-0{r}/best.h5" for r in range(4)]

@@ -9,7 +9,6 @@ on a busy machine; the absolute rates do not travel between machines.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import os
 import resource
@@ -21,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from bipedga import episode
+from bipedga import reference as loop_oracle  # the Python reference of the compiled step loop, timed as "python_loop"
 from bipedga.body import build_urdf, morphology_from_genes
 from bipedga.controller import split_genome
 from bipedga.evolve import evaluate_population, evolve, prepare_run_dir
@@ -41,22 +41,13 @@ def bench_genomes(spec: Spec) -> list[np.ndarray]:
     return genomes + [standing(spec.controller)]
 
 
-def _load(path: Path, name: str):
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-#: The Python reference of the compiled step loop (tests/loop_oracle.py), timed as "python_loop".
-loop_oracle = _load(HERE.parent / "tests" / "loop_oracle.py", "loop_oracle")
 
 
 def logged_commands(spec: Spec, genomes: list[np.ndarray], world: World) -> list[tuple[np.ndarray, str, list[list[float]]]]:
     """(genome, URDF, motor commands) of each genome's evaluation, from its recording.
 
     The command of step t is kp (target_t - angle before step t), computed with the loop's
-    operations (tests/loop_oracle.py: np.subtract, then *= kp) from the recorded targets and
+    operations (bipedga/reference.py: np.subtract, then *= kp) from the recorded targets and
     angles, so it is the very command the loop sent; the replays below check this (they must
     retrace the evaluation to its last bit).
     """
@@ -88,7 +79,7 @@ def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repea
     contacts, and the difference to the full evaluation (world building included) is what
     bipedga adds.
     Returns the median steps/s of the limit ("physics"), of full evaluations with the compiled loop
-    ("episode", what every episode runs) and with its Python oracle ("python_loop", tests/loop_oracle.py),
+    ("episode", what every episode runs) and with its Python oracle ("python_loop", bipedga/reference.py),
     of the replay with World.read after every step ("floor", the floor of any Python loop), and the
     setup (world building) time per evaluation ("setup", s).
     """
@@ -168,7 +159,7 @@ def physics_vs_previous_defaults(rounds: int) -> tuple[float, float]:
     stored before issue 14), measured as benchmarks/physics_settings.py does: the same open-loop
     gaits and logged evaluations of the same genomes on both, the settings alternating within each
     round, this thread's CPU time, the median over rounds. Returns (new, previous)."""
-    settings = _load(HERE / "physics_settings.py", "physics_settings")
+    from benchmarks import physics_settings as settings  # imported here: it imports this module
     specs = {"previous": Spec().with_overrides(physics=settings.SETTINGS["previous"]), "defaults": Spec()}
     us = settings.timing(list(specs), rounds, specs)
     return us["defaults"], us["previous"]

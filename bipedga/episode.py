@@ -59,7 +59,7 @@ _INPUT_LAYOUT = {ctl.Controller.decoupled: 0, ctl.Controller.coupled: 0, ctl.Con
 def _fitness(reason: int, measure: str, x0: float, x_end: float, feet0_x, feet_end_x) -> float:
     """The episode's fitness from where it started and ended: the forward distance of the point
     spec.episode.fitness names (waist, the feet's mean, the rear foot), 0 for an unstable
-    episode. The compiled loop and the tests' oracle (tests/loop_oracle.py) both end here."""
+    episode. The compiled loop and the tests' oracle (bipedga/reference.py) both end here."""
     if reason == UNSTABLE:
         return 0.0
     if measure == "waist":
@@ -107,7 +107,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
     Every episode runs the compiled step loop (bipedga/_loop.c): evaluation, recording (`record`:
     every TRAJECTORY_FIELDS entry and the hidden outputs), disturbances, and `on_step(world, t,
     state)`, called after each step's read for videos and the GUI. Its Python reference is
-    tests/loop_oracle.py.
+    bipedga/reference.py.
     """
     loop = native_loop()  # before any work: without the extension nothing can be evaluated
     arch = ctl.architecture(spec.controller)

@@ -31,10 +31,10 @@ def standing(controller: Controller | str = Controller.decoupled) -> np.ndarray:
 
 #: A decoupled genome that walks for 5000 steps under bipedga's defaults (27.8 ul, 32 and 31
 #: touch-downs, hips 2.92 rad apart; 111.8 ul in 20000 steps, and in 20 of 20 re-runs perturbed
-#: by 1e-9, results/survival.py). Found by the paper's GA under these defaults: the final champion
+#: by 1e-9, studies/perturbed_twins.py). Found by the paper's GA under these defaults: the final champion
 #: of results/decoupled's replicate 0 (seed 2003, population 200, 300 generations, weight = gene).
 #: The walker shipped before the defaults changed on 2026-12-20 (weight = gene x 3, torque 60),
-#: found by results/existence_search.py (CMA-ES) from a screen-1 champion, is kept with its own
+#: found by studies/existence_search.py (CMA-ES) from a screen-1 champion, is kept with its own
 #: spec as results/existence/walker_w3_tau60.h5. Also stored as results/existence/walker.h5.
 EXISTENCE_WALKER = (
     0.95, 0.06, 0.54, -0.83, -0.83, 0.23, -0.08, -0.78, -0.24, 0.54, -0.38, -0.57, 0.93, -0.28, 0.98, -0.51,

@@ -10,7 +10,7 @@ import sys
 
 
 def test_quick_benchmark_reports_every_figure_consistently(repo):
-    res = subprocess.run([sys.executable, str(repo / "benchmarks" / "throughput.py"), "--quick", "--json", "--no-dask"],
+    res = subprocess.run([sys.executable, "-m", "benchmarks.throughput", "--quick", "--json", "--no-dask"],
                          capture_output=True, text=True, timeout=300, cwd=repo)
     assert res.returncode == 0, res.stderr
     out = json.loads(res.stdout)

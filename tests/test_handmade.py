@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import shutil
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,14 +12,13 @@ from bipedga import analysis, episode, handmade
 from bipedga.errors import BipedgaError
 from bipedga.spec import Spec, spec_from_text
 from bipedga.store import read_champion
+from studies.walker_check import check  # the independent walker test of issue 13
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "results"))
-from walker_check import check  # noqa: E402  (the independent walker test of issue 13)
 
 
 def test_the_existence_walker_walks_5000_steps_under_the_defaults():
-    """Both walker tests, bipedga's analysis and results/walker_check.py, on a 5000-step re-run."""
+    """Both walker tests, bipedga's analysis and studies/walker_check.py, on a 5000-step re-run."""
     r = episode.evaluate(Spec(), handmade.existence_walker(), record=True, steps=5000)
     assert r.stop_name == "completed" and r.steps == 5000
     gait = analysis.analyse(r.trajectory, r.stop_name)
@@ -76,9 +74,9 @@ def test_solver_residual_threshold_is_set_at_every_build():
 
 
 def test_survival_twins_are_small_perturbations_of_the_re_run():
-    """results/survival.py's twins differ from the unperturbed re-run, and only by a trace at first:
+    """studies/perturbed_twins.py's twins differ from the unperturbed re-run, and only by a trace at first:
     the fraction of twins that walk measures a gait's sensitivity, not a different world."""
-    from survival import survival, twin_spec
+    from studies.perturbed_twins import survival, twin_spec
 
     spec, genome = Spec(), handmade.existence_walker()
     own = episode.evaluate(spec, genome, record=True, steps=300).trajectory["waist_position"]
@@ -93,9 +91,9 @@ def test_survival_twins_are_small_perturbations_of_the_re_run():
 
 
 def test_divergence_open_loop_twins_start_together_and_part():
-    """results/divergence.py's open-loop twins: the same walk twice is the same walk, and a 1e-9
+    """studies/twin_divergence.py's open-loop twins: the same walk twice is the same walk, and a 1e-9
     nudge of one hip target at step 50 leaves a gap that is tiny at first and then grows."""
-    from divergence import OPEN_LOOP_GAITS, open_loop_walk
+    from studies.twin_divergence import OPEN_LOOP_GAITS, open_loop_walk
 
     spec, gait = Spec().with_overrides(actuator={"max_torque": 75.0}), OPEN_LOOP_GAITS[0]
     a, again, nudged = (open_loop_walk(spec, gait, eps, 700) for eps in (0.0, 0.0, 1e-9))
@@ -106,9 +104,9 @@ def test_divergence_open_loop_twins_start_together_and_part():
 
 
 def test_relabel_renames_a_run_without_touching_its_results(tmp_path):
-    """results/relabel.py rewrites only the spec name: the genome, the stored evaluation and the
+    """studies/relabel_run.py rewrites only the spec name: the genome, the stored evaluation and the
     science hash stay; a damaged champion file stops it before anything is written."""
-    from relabel import main as relabel
+    from studies.relabel_run import main as relabel
 
     run = tmp_path / "run"
     (run / "replicate-00").mkdir(parents=True)

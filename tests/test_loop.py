@@ -1,5 +1,5 @@
 """The compiled step loop (bipedga/_loop.c), which runs every episode, against the Python oracle
-(tests/loop_oracle.py): the same results and the same recorded trajectories, bit for bit."""
+(bipedga/reference.py): the same results and the same recorded trajectories, bit for bit."""
 
 from __future__ import annotations
 
@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 from bipedga import episode, sim
+from bipedga import reference as loop_oracle
 from bipedga.errors import BipedgaError
 from bipedga.handmade import standing
 from bipedga.spec import LEGACY_VALUES, parse_spec, spec_from_text
 from bipedga.store import read_champion
-from tests import loop_oracle
 
 REPO = Path(__file__).resolve().parent.parent
 CONTROLLERS = ["decoupled", "global_sensing", "monolithic", "both_sides", "coupled"]

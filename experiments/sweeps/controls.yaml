@@ -5,7 +5,7 @@
 # Seed 2003, population 200, 6 replicates, 150 of the paper's 300 generations: under weight = gene
 # (the default since 2026-12-20) the first 50-55 generations are the airborne plateau (results/README.md
 # section 32), so 60 would measure the plateau rather than the wiring. Control: results/decoupled's
-# run at generation 150 (its evolution files, runs/ext/dec_w1_300, classed by results/champions_at.py
+# run at generation 150 (its evolution files, runs/ext/dec_w1_300, classed by studies/champions_by_generation.py
 # at 149: 6 of 6 walk 5000 steps).
 #   bipedga sweep experiments/sweeps/controls.yaml --out runs/sweeps/controls
 base: ../decoupled.yaml

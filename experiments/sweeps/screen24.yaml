@@ -1,7 +1,7 @@
 # Screen 24 (issue 13, results/README.md section 17): the constant of global sensing's position
 # inputs, above 1. The paper's WP and FP are "proportional to position without further
 # normalization": the constant is open, and bipedga reads it as 1 (x 0.001, 0.1 and 1/3 are
-# screened: sections 5, 9 and 14). results/position_clock.py shows that under the defaults the
+# screened: sections 5, 9 and 14). studies/position_input_scaling.py shows that under the defaults the
 # non-walking champions are tuned to the exact positions they saw: with the inputs x 0.9 or x 1.1
 # (nothing else changed) all 10 of their re-runs end sooner (steps 701-1764, against 1516-2778 at
 # x 1), while the one walker completes 5000 steps from x 0.8 to x 1.1. With a large constant a position

@@ -4,7 +4,7 @@
 # the stance hip roll can carry the body on one leg (about 57 is needed). No ceiling above 60 has
 # been run. A gait on a body at the edge of what it can carry may be what makes the champions so
 # fragile (they fall inside or just after the evaluation, and 10 of 10 end sooner when the
-# position inputs change by a tenth: results/position_clock.py). The paper says only
+# position inputs change by a tenth: studies/position_input_scaling.py). The paper says only
 # "relatively low". Both conditions, a first round at the screening budget. Controls (x 60, the
 # same seed and budget): screen 15b at generation 60 (decoupled, 3 of 6) and screen 16 (global
 # sensing, 0 of 6). Seed 2003, population 200, 6 replicates, 60 generations.

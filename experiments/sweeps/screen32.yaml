@@ -1,5 +1,5 @@
 # Screen 32 (issue 13, results/README.md section 23): global sensing's position inputs at torque 75.
-# Freezing WP and FP at step 2000 (results/clock_shift.py) turns 9 of the 13 champions of screens
+# Freezing WP and FP at step 2000 (studies/position_clock_shift.py) turns 9 of the 13 champions of screens
 # 27-30 that complete the 5000 steps but stop stepping into walkers: their rhythm runs down as
 # the positions push its neuron out of its range. Two readings of "proportional to position"
 # that take the clock away: positions x 0.001 (practically none), and x 10, at which a

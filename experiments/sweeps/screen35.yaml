@@ -8,7 +8,7 @@
 # (4 of 6, section 26), whose champions of generation 60 walk 5000 steps in 4 of 6 and 20000
 # steps in 1 of 6. Control: screen 32's x 0.001 point (the same seed and budget).
 # Seed 2003, population 200, 6 replicates, 60 generations; champions re-run for 5000 steps here,
-# and for 20000 by results/walker_check.py --steps 20000.
+# and for 20000 by studies/walker_check.py --steps 20000.
 #   bipedga sweep experiments/sweeps/screen35.yaml --out runs/sweeps/screen35
 base: ../global_sensing.yaml
 points:

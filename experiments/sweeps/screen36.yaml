@@ -8,7 +8,7 @@
 # is set only so that the two conditions differ in the controller alone).
 # Control: results/README.md section 19 (decoupled, torque 75, damping 0.04): 3 of 6 at 300.
 # Seed 2003, population 200, 6 replicates, 300 generations; champions re-run for 5000 steps
-# here, classed by generation with results/champions_at.py (--steps 5000 and 20000).
+# here, classed by generation with studies/champions_by_generation.py (--steps 5000 and 20000).
 #   bipedga sweep experiments/sweeps/screen36.yaml --out runs/sweeps/screen36
 base: ../decoupled.yaml
 points:

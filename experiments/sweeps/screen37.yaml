@@ -8,9 +8,9 @@
 # slower gaits that last. Global sensing without its positions (x 0.001) and decoupled, at
 # torque 75. Controls: screen 32's x 0.001 point (global sensing, x 3: 4 of 6 walkers at
 # 5000 steps, 1 at 20000) and screen 25's decoupled point at 75 (x 3; its generation-59
-# champions, results/champions_at.py).
+# champions, studies/champions_by_generation.py).
 # Seed 2003, population 200, 6 replicates, 60 generations; champions re-run for 5000 steps here,
-# and for 20000 by results/walker_check.py --steps 20000.
+# and for 20000 by studies/walker_check.py --steps 20000.
 #   bipedga sweep experiments/sweeps/screen37.yaml --out runs/sweeps/screen37
 base: ../global_sensing.yaml
 points:

@@ -3,7 +3,7 @@
 # open-loop hip sinusoids walk 4.3 ul at 30 and 10.5 ul at 45 in 2000 steps, so a higher
 # ceiling may make walking pay more than the lunge optimum of the τ_max-45 paper-budget run.
 # Same seed, population and 60 generations as screen 3; the control is that run's own first 60
-# generations (results/screens/control_generation59.csv, from results/champions_at.py).
+# generations (results/screens/control_generation59.csv, from studies/champions_by_generation.py).
 #   bipedga sweep experiments/sweeps/screen4.yaml --out runs/sweeps/screen4
 base: ../decoupled.yaml
 grid:

@@ -1,6 +1,6 @@
 """Give a finished run a new spec name, in its spec.yaml and in every champion file it holds.
 
-    .venv/bin/python results/relabel.py RUN_DIR NAME
+    .venv/bin/python -m studies.relabel_run RUN_DIR NAME
 
 A run made as a screen point carries the point's label in its name ("decoupled
 [network.weight_scale=1]"); once that setting became the default, the label reads as a variant

@@ -1,33 +1,30 @@
 """Existence search (issue 13, step 1): is there a decoupled genome that walks for 5000 steps?
 
-    .venv/bin/python results/existence_search.py START.h5 --out results/existence [--seed 1] [--iterations 150]
+    .venv/bin/python -m studies.existence_search START.h5 --out results/existence [--seed 1] [--iterations 150]
 
 CMA-ES (the `cma` package) over the whole genome, started from a stored champion (a screen's
 stepper), genes clipped to [-1, 1] and rounded to the spec's decimals before every evaluation,
 so every candidate is a genome the paper's GA could hold. Each candidate is simulated for
 --steps steps with the champion's own stored spec; its search score is that episode's fitness
 minus --penalty if it stopped early (a shaping used by the search only, never by evolution).
-Every new best genome that passes results/walker_check.py's walker test is written as a
+Every new best genome that passes studies/walker_check.py's walker test is written as a
 champion file (OUT/walker.h5), which `bipedga replay` checks bit for bit.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from dataclasses import replace
 from pathlib import Path
 
 import cma
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from walker_check import check  # noqa: E402
-
-from bipedga import episode  # noqa: E402
-from bipedga.executor import LocalExecutor  # noqa: E402
-from bipedga.spec import dump_spec, load_spec, spec_from_text  # noqa: E402
-from bipedga.store import read_champion, write_champion  # noqa: E402
+from bipedga import episode
+from bipedga.executor import LocalExecutor
+from bipedga.spec import dump_spec, load_spec, spec_from_text
+from bipedga.store import read_champion, write_champion
+from studies.walker_check import check
 
 
 def score_chunk(spec_text: str, genomes: np.ndarray, steps: int, penalty: float) -> list[float]:

@@ -1,6 +1,6 @@
 """Class each replicate's champion of one generation by both walker tests (issue 13).
 
-    .venv/bin/python results/champions_at.py RUN_DIR GENERATION [--steps 5000] [--set SECTION.FIELD=VALUE ...]
+    .venv/bin/python -m studies.champions_by_generation RUN_DIR GENERATION [--steps 5000] [--set SECTION.FIELD=VALUE ...]
 
 A run extended from G to 300 generations is, generation for generation, the same run as one that
 stopped at G (replicate r's generation g draws from (seed, r, g)), so the champion of generation
@@ -13,11 +13,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from walker_check import check, parse_sets  # this folder's independent test
-
 from bipedga import episode, store
 from bipedga import spec as spec_module
 from bipedga.sweep import outcome_of
+from studies.walker_check import check, parse_sets  # this folder's independent test
 
 
 def run_spec(run_dir: Path) -> spec_module.Spec:

@@ -1,6 +1,6 @@
 """Store the existence walker's genome again under today's default spec (issue 13).
 
-    .venv/bin/python results/existence_restore.py
+    .venv/bin/python -m studies.restore_existence_walker
 
 results/existence/walker.h5 must hold the spec of the defaults (tests/test_handmade.py checks it),
 so when a default changes the same genome (bipedga.handmade.EXISTENCE_WALKER) is evaluated again

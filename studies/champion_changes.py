@@ -1,10 +1,10 @@
 """Every change of champion in a run, with what it bought and what it cost (issue 13, the late loss).
 
-    .venv/bin/python results/champion_changes.py RUN_DIR [--from 0] [--steps 5000]
+    .venv/bin/python -m studies.champion_changes RUN_DIR [--from 0] [--steps 5000]
 
 For each replicate: each generation whose champion differs from the one before, its 2000-step
 fitness gain, how many genes differ from the previous champion, and how its re-run of --steps steps
-ends by both walker tests (bipedga's outcome and results/walker_check.py). A new champion is only
+ends by both walker tests (bipedga's outcome and studies/walker_check.py). A new champion is only
 ever fitter inside the evaluation's 2000 steps; this shows whether it is also a walker after them.
 """
 
@@ -14,9 +14,9 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-from champions_at import classed, run_spec  # this folder's re-run under both walker tests
 
 from bipedga import store
+from studies.champions_by_generation import classed, run_spec  # this folder's re-run under both walker tests
 
 
 def main() -> None:

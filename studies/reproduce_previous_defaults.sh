@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# How everything in results/ was made (about 5 hours of 2 cores in all). Run from the repository root.
+# How everything in results/previous_defaults/ was made (under the defaults of its day; the paths are those of that time) (about 5 hours of 2 cores in all). Run from the repository root.
 # `resume --generations N` extends a finished run bit for bit as if N had been asked for from the start.
 set -euo pipefail
 B=.venv/bin/bipedga
@@ -28,5 +28,5 @@ done
 $B robustness results/global_sensing/replicate-04/best.h5 --trials 5 --out results/global_sensing/robustness-replicate-04
 $B robustness results/decoupled/replicate-05/best.h5 --trials 5 --out results/decoupled/robustness-replicate-05
 # What the body and the networks can do at all (results/README.md).
-.venv/bin/python results/open_loop_sinusoids.py 20 30 45 > results/open_loop.txt
-.venv/bin/python results/intrinsic_oscillation.py > results/intrinsic_oscillation.txt
+.venv/bin/python -m studies.open_loop_sinusoids 20 30 45 > results/open_loop.txt
+.venv/bin/python -m studies.intrinsic_oscillation > results/intrinsic_oscillation.txt

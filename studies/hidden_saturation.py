@@ -1,6 +1,6 @@
 """How saturated each champion's hidden neurons are, quarter by quarter of its stored evaluation (issue 13).
 
-    .venv/bin/python results/saturation.py RUN_DIR_OR_CHAMPION.h5...
+    .venv/bin/python -m studies.hidden_saturation RUN_DIR_OR_CHAMPION.h5...
 
 For each champion file (a run's replicate-*/best.h5, or a file), from the trajectory it stores (its
 evaluation, 2000 steps or until it stopped): the fraction of hidden-neuron samples with |output| > 0.99
@@ -15,10 +15,10 @@ from __future__ import annotations
 import sys
 
 import numpy as np
-from walker_check import champions  # this folder's champion-file finder
 
 from bipedga import store
 from bipedga.spec import spec_from_text
+from studies.walker_check import champions  # this folder's champion-file finder
 
 SATURATED = 0.99
 

@@ -1,6 +1,6 @@
 """The robustness table of results/README.md from the `bipedga robustness` CSVs of several champions.
 
-    .venv/bin/python results/robustness_table.py results/robustness [--csv OUT.csv]
+    .venv/bin/python -m studies.robustness_table results/robustness [--csv OUT.csv]
 
 Each sub-folder is one champion (CONDITION-NN/robustness.csv). A trial survives when its re-run
 completes, and walks on when it is also still a stable walker at the end (a biped that stops and

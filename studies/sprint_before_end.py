@@ -1,6 +1,6 @@
 """Do champions speed up just before the evaluation ends? (issue 13)
 
-    .venv/bin/python results/end_sprint.py RUN_DIR_OR_CHAMPION.h5... [--window 200] [--csv OUT.csv]
+    .venv/bin/python -m studies.sprint_before_end RUN_DIR_OR_CHAMPION.h5... [--window 200] [--csv OUT.csv]
 
 A gait that can tell the time (global sensing's positions grow with every step) can be selected
 to lunge in the last steps of the evaluation and fall after it: the fitness is read at the end,
@@ -17,11 +17,11 @@ import csv
 import sys
 
 import numpy as np
-from walker_check import champions, write_csv  # this folder's champion-file finder and CSV writer
 
 from bipedga.episode import STOP_REASONS
 from bipedga.spec import spec_from_text
 from bipedga.store import read_champion
+from studies.walker_check import champions, write_csv  # this folder's champion-file finder and CSV writer
 
 COLUMNS = ["champion", "controller", "steps", "stop", "last_window", "median_window", "ratio"]
 

@@ -1,6 +1,6 @@
 """Do global sensing's champions stop where their position inputs say, or where their body does? (issue 13)
 
-    .venv/bin/python results/position_clock.py CHAMPION.h5_OR_RUN_DIR... [--scales 0.8,0.9,1,1.1,1.25] [--steps 5000] [--csv OUT.csv]
+    .venv/bin/python -m studies.position_input_scaling CHAMPION.h5_OR_RUN_DIR... [--scales 0.8,0.9,1,1.1,1.25] [--steps 5000] [--csv OUT.csv]
 
 WP and FP are positions in ul without normalisation, so they grow with every step the biped
 travels: a network can read them as a clock. Each champion is re-run with the position inputs
@@ -18,11 +18,10 @@ import argparse
 import csv
 import sys
 
-from walker_check import champions, write_csv  # this folder's champion-file finder and CSV writer
-
 from bipedga import episode
 from bipedga.spec import spec_from_text
 from bipedga.store import read_champion
+from studies.walker_check import champions, write_csv  # this folder's champion-file finder and CSV writer
 
 COLUMNS = ["champion", "scale", "stop", "steps", "waist_travel", "scaled_travel", "fitness"]
 

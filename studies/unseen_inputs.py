@@ -1,6 +1,6 @@
 """Do global sensing's champions meet input values after the evaluation that it never showed them?
 
-    .venv/bin/python results/slow_inputs.py RUN_DIR_OR_CHAMPION.h5... [--steps 5000]
+    .venv/bin/python -m studies.unseen_inputs RUN_DIR_OR_CHAMPION.h5... [--steps 5000]
 
 WO (the heading input, |yaw - initial yaw| capped at episode.max_yaw) and WP (the waist's forward
 travel) change slowly: a gait can use them as a clock. Each champion is re-run for --steps steps
@@ -14,11 +14,11 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from walker_check import champions  # this folder's
 
 from bipedga import episode
 from bipedga.spec import spec_from_text
 from bipedga.store import read_champion
+from studies.walker_check import champions  # this folder's
 
 
 def main() -> None:

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Run (or resume) screen specs one after another: results/screens/run.sh SPEC...
+# Run (or resume) screen specs one after another: studies/run_screens.sh SPEC...
 # Each spec's run directory is runs/screens/NAME; resumable: a finished run is skipped.
 set -u
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/.."
 for spec in "$@"; do
   name=$(basename "$spec" .yaml)
   out=runs/screens/$name

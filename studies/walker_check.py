@@ -1,6 +1,6 @@
 """An independent stable-walker test (issue 13), written apart from bipedga.analysis on purpose.
 
-    .venv/bin/python results/walker_check.py RUN_DIR_OR_CHAMPION.h5... [--steps 5000] [--csv OUT.csv]
+    .venv/bin/python -m studies.walker_check RUN_DIR_OR_CHAMPION.h5... [--steps 5000] [--csv OUT.csv]
         [--set SECTION.FIELD=VALUE ...]   (re-run under a changed setting, e.g. episode.sensor_noise=0)
 
 Each champion (a run's replicate-*/best.h5, or a champion file) is re-run for --steps steps with

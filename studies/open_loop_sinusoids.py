@@ -1,6 +1,6 @@
 """How far can the body walk at all? Open-loop hip sinusoids (no network) for several torque ceilings.
 
-    .venv/bin/python results/open_loop_sinusoids.py 20 30 45 60
+    .venv/bin/python -m studies.open_loop_sinusoids 20 30 45 60
 
 For each tau_max, a grid of gaits is driven directly through the actuators for 2000 steps,
 with the evaluation's own stop rules: hip pitch L = A sin(wt), R = -A sin(wt) (anti-phase),

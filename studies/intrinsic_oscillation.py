@@ -1,6 +1,6 @@
 """Can a leg network make a rhythm on its own? Random decoupled networks with their inputs held still.
 
-    .venv/bin/python results/intrinsic_oscillation.py [N]
+    .venv/bin/python -m studies.intrinsic_oscillation [N]
 
 N random genomes (the GA's initial distribution: genes uniform in [-1, 1], 2 decimals) drive
 bipedga's own Network with the inputs of the standing start pose (every joint at 0, the foot on

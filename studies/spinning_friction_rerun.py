@@ -3,7 +3,7 @@
 and bipedga's is 0), and print how each re-run ends, the waist's forward position at its end, and
 how far the waist has turned at steps 1000, 2000 and 4000 and at the end.
 
-    .venv/bin/python results/spin_diagnostic.py results/decoupled/replicate-0{0,1,2}/best.h5
+    .venv/bin/python -m studies.spinning_friction_rerun results/decoupled/replicate-0{0,1,2}/best.h5
 
 A foot on the ground touches it at one contact point in most steps (replicate 1's champion, every
 50th step of 2000, both feet: 47 of 52 foot samples in contact had one point, 5 had two), so at 0

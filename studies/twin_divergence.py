@@ -1,7 +1,7 @@
 """How fast do two almost identical walks of this body part? Twin re-runs, closed and open loop.
 
-    .venv/bin/python results/divergence.py CHAMPION.h5... [--steps 3000] [--set SECTION.FIELD=VALUE ...]
-    .venv/bin/python results/divergence.py --open-loop [--steps 3000] [--set ...]
+    .venv/bin/python -m studies.twin_divergence CHAMPION.h5... [--steps 3000] [--set SECTION.FIELD=VALUE ...]
+    .venv/bin/python -m studies.twin_divergence --open-loop [--steps 3000] [--set ...]
 
 Each walk is run twice: unperturbed, and with a perturbation of 1e-9 (a champion: Gaussian noise
 of that std on its six angle sensors every step, episode.sensor_noise stream 5; open loop: the
@@ -9,10 +9,10 @@ left hip pitch target raised by 1e-9 rad at step 50). The distance between the t
 positions is printed at a few steps, and its growth rate fitted where it is exponential (between
 1e-12 and 1e-4 ul) in e-folds per simulated second. A gait on a stable limit cycle would keep the
 twins together; a positive rate that no setting removes means the walks are chaotic, so a
-deterministic re-run is one draw among the walks the gait can make (results/survival.py).
+deterministic re-run is one draw among the walks the gait can make (studies/perturbed_twins.py).
 
 Open loop drives the body at the defaults' morphology (genes 0) through the actuators with the
-hip sinusoids of results/open_loop_sinusoids.py, knees straight, under the evaluation's stop rules.
+hip sinusoids of studies/open_loop_sinusoids.py, knees straight, under the evaluation's stop rules.
 """
 
 from __future__ import annotations
@@ -21,14 +21,14 @@ import argparse
 import math
 
 import numpy as np
-from survival import twin_spec  # one twin's world: the spec with angle-sensor noise
-from walker_check import champion_runs, parse_sets  # this folder's champion loop and --set parser
 
 from bipedga import episode
 from bipedga.body import build_urdf, morphology_from_genes
 from bipedga.episode import fall_height, yaw_of
 from bipedga.sim import World
 from bipedga.spec import Spec
+from studies.perturbed_twins import twin_spec  # one twin's world: the spec with angle-sensor noise
+from studies.walker_check import champion_runs, parse_sets  # this folder's champion loop and --set parser
 
 EPS = 1e-9
 # (hip pitch amplitude rad, hip roll amplitude rad, Hz, roll phase): three gaits that complete

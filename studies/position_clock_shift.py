@@ -1,6 +1,6 @@
 """Does a global-sensing gait end because its positions leave the range the evaluation showed? (issue 13)
 
-    .venv/bin/python results/clock_shift.py CHAMPION.h5_OR_RUN_DIR... [--from-step 2000] [--steps 5000] [--csv OUT.csv]
+    .venv/bin/python -m studies.position_clock_shift CHAMPION.h5_OR_RUN_DIR... [--from-step 2000] [--steps 5000] [--csv OUT.csv]
 
 position_clock.py scales the WP and FP inputs and finds the gaits tuned to them. This asks the
 question the late loss poses: past step --from-step (the evaluation's end by default), each
@@ -9,7 +9,7 @@ then reads what it read at that step for ever after, and FP - WP (the foot's pla
 the waist, the phase signal the paper meant them for) is untouched. If a gait that stops after
 the evaluation walks on under the shift, what ended it is the positions running past the range
 selection saw, a clock, not the body. Each champion is run twice through the reference Python
-loop (tests/loop_oracle.py, the compiled loop's oracle, bit for bit): as stored, and shifted.
+loop (bipedga/reference.py, the compiled loop's oracle, bit for bit): as stored, and shifted.
 """
 
 from __future__ import annotations
@@ -17,16 +17,13 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-import loop_oracle  # noqa: E402  the reference loop, whose inputs pass through InputBuffer.fill
-from position_clock import global_sensing_champions  # noqa: E402  this folder's champion finder
-from walker_check import check, write_csv  # noqa: E402  this folder's walker test and CSV writer
-
-from bipedga import controller as ctl  # noqa: E402
+from bipedga import controller as ctl
+from bipedga import reference as loop_oracle  # the reference loop, whose inputs pass through InputBuffer.fill
+from studies.position_input_scaling import global_sensing_champions  # the global-sensing champion finder
+from studies.walker_check import check, write_csv  # the independent walker test and CSV writer
 
 COLUMNS = ["champion", "inputs", "stop", "steps", "waist_travel", "walks"]
 

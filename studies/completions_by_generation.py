@@ -1,6 +1,6 @@
 """How many of a population complete the evaluation, generation by generation (issue 13).
 
-    .venv/bin/python results/completers.py RUN_DIR... [--generations 10,30,60,100,150,200,250,299] [--csv OUT.csv]
+    .venv/bin/python -m studies.completions_by_generation RUN_DIR... [--generations 10,30,60,100,150,200,250,299] [--csv OUT.csv]
 
 Reads only the evolution files (no simulation). For each replicate and generation it prints how
 many of the population ran the whole evaluation (no fall, twist or airborne stop), the
@@ -18,10 +18,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from champions_at import run_spec  # this folder's shared helpers
-from walker_check import write_csv
 
 from bipedga import store
+from studies.champions_by_generation import run_spec  # this folder's shared helpers
+from studies.walker_check import write_csv
 
 COLUMNS = ["run", "replicate", "generation", "complete", "population", "champion_fitness",
            "champion_steps", "best_complete_fitness"]

@@ -1,6 +1,6 @@
 """How often does a champion pass walker_check when its re-run is perturbed by far less than any sensor could tell?
 
-    .venv/bin/python results/survival.py RUN_DIR_OR_CHAMPION.h5... [--steps 5000] [--twins 20]
+    .venv/bin/python -m studies.perturbed_twins RUN_DIR_OR_CHAMPION.h5... [--steps 5000] [--twins 20]
         [--noise 1e-9] [--csv OUT.csv] [--set SECTION.FIELD=VALUE ...]
 
 The gaits of this body are chaotic (results/README.md, section 31): two re-runs whose joint-angle
@@ -19,9 +19,9 @@ import argparse
 import sys
 
 import numpy as np
-from walker_check import champion_runs, check, parse_sets, write_csv  # this folder's independent test
 
 from bipedga import episode
+from studies.walker_check import champion_runs, check, parse_sets, write_csv  # this folder's independent test
 
 
 def twin_spec(spec, noise: float, stream: int):
