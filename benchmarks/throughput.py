@@ -194,7 +194,7 @@ def paper_table_hours(spec: Spec, executor, genomes: list[np.ndarray], run_dir: 
     ga = spec.ga.model_copy(update={"population": PAPER_TABLE["population"]})
     if run_dir is not None:
         from bipedga import store
-        from bipedga.replay import find_replicates
+        from bipedga.rundir import find_replicates
 
         shares, steps, sample = [], [], []
         for rep in find_replicates(run_dir):

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import mannwhitneyu
 
-from bipedga.replay import ReplicateRun, load_run
+from bipedga.rundir import ReplicateRun, load_run
 
 #: metric name -> (label with unit, how to read it from a replicate)
 METRICS: dict[str, tuple[str, object]] = {

@@ -15,7 +15,8 @@ from bipedga import controller as ctl
 from bipedga.analysis import STEADY_FRACTION, debounce
 from bipedga.body import JOINT_NAMES, SIDES, morphology_from_genes
 from bipedga.errors import BipedgaError
-from bipedga.replay import ReplicateRun, best_replicate, fmt, load_run
+from bipedga.replay import fmt
+from bipedga.rundir import ReplicateRun, best_replicate, load_run
 from bipedga.spec import BodySpec
 
 FORMATS = ("png", "svg", "pdf")

@@ -14,7 +14,8 @@ from rich.table import Table
 
 from bipedga.analysis import MIN_FINAL_ALTERNATIONS, MIN_FINAL_SPEED
 from bipedga.errors import BipedgaError
-from bipedga.replay import ReplicateRun, fmt, load_run
+from bipedga.replay import fmt
+from bipedga.rundir import ReplicateRun, load_run
 from bipedga.spec import load_spec
 
 PAPER_STEPS = 5000  # the paper re-ran its champions for this many steps

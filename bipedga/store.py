@@ -444,6 +444,30 @@ def read_champion(path: Path, with_trajectory: bool = True) -> Champion:
             raise BipedgaError(f"{path}: champion file is incomplete or damaged ({exc})") from None
 
 
+def write_cached_trajectory(path: Path, trajectory: dict[str, np.ndarray]) -> None:
+    """Keep a derived trajectory in the cache (rundir.evaluation_trajectory); a cache that cannot be written is skipped."""
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+
+        def build(f: h5py.File) -> None:
+            _stamp(f, "trajectory-cache")
+            _write_trajectory(f.create_group("trajectory"), trajectory)
+
+        _write_atomically(path, _image(build), "cached trajectory")
+    except (OSError, BipedgaError):
+        pass
+
+
+def read_cached_trajectory(path: Path) -> dict[str, np.ndarray] | None:
+    """A cached trajectory, or None when there is none or it cannot be read (it is then made again)."""
+    try:
+        with h5py.File(path, "r") as f:
+            return {name: f["trajectory"][name][()] for name in f["trajectory"]}
+    except (OSError, KeyError, *_H5_ERRORS):
+        return None
+
+
 @dataclass
 class Evolution:
     """Everything an evolution file holds (trajectories loaded on demand by `read_trajectory`)."""

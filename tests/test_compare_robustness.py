@@ -18,8 +18,9 @@ from bipedga import robustness as rb
 from bipedga.errors import BipedgaError
 from bipedga.executor import InlineExecutor, LocalExecutor
 from bipedga.plots import FIGURES, plot_run
-from bipedga.replay import load_champion, load_run
+from bipedga.replay import load_champion
 from bipedga.report import build_report
+from bipedga.rundir import load_run
 
 
 @pytest.fixture(scope="module")
