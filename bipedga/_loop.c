@@ -559,7 +559,19 @@ static PyMethodDef methods[] = {
 
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_loop", "Every episode's step loop, compiled.", -1, methods};
 
+/* The conventions the Python side shares with this file, exported so that bipedga.native can check
+   them when it loads the module instead of trusting that both sides were edited together. */
 PyMODINIT_FUNC PyInit__loop(void)
 {
-    return PyModule_Create(&module);
+    PyObject *m = PyModule_Create(&module);
+    if (m == NULL)
+        return NULL;
+    if (PyModule_AddObject(m, "STOP_REASONS", Py_BuildValue("(sssss)", "completed", "fall", "twist", "airborne", "unstable")) < 0
+        || PyModule_AddIntConstant(m, "RECORD_FIELDS", RECORD_FIELDS) < 0
+        || PyModule_AddObject(m, "INPUT_LAYOUTS", Py_BuildValue("{sisisisi}", "legs", ARCH_LEGS, "global", ARCH_GLOBAL,
+                                                                "both_sides", ARCH_BOTH_SIDES, "monolithic", ARCH_MONOLITHIC)) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
 }

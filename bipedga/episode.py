@@ -13,9 +13,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bipedga import controller as ctl
+from bipedga import native
 from bipedga.body import JOINT_NAMES, build_urdf, joint_ranges, morphology_from_genes
 from bipedga.errors import BipedgaError
-from bipedga.sim import WORLD_FRAME, BodyState, World, native_loop, process_world
+from bipedga.sim import LOOP, WORLD_FRAME, BodyState, World, native_loop, process_world
 from bipedga.spec import Spec
 
 STOP_REASONS: tuple[str, ...] = ("completed", "fall", "twist", "airborne", "unstable")
@@ -52,8 +53,11 @@ class EpisodeResult:
         return STOP_REASONS[self.stop_reason]
 
 
-_INPUT_LAYOUT = {ctl.Controller.decoupled: 0, ctl.Controller.coupled: 0, ctl.Controller.global_sensing: 1,
-                 ctl.Controller.both_sides: 2, ctl.Controller.monolithic: 3}  # how _loop.c fills the inputs (ARCH_*)
+#: How _loop.c fills each controller's inputs (its INPUT_LAYOUTS, checked below).
+_LAYOUTS = {"legs": 0, "global": 1, "both_sides": 2, "monolithic": 3}
+_INPUT_LAYOUT = {ctl.Controller.decoupled: _LAYOUTS["legs"], ctl.Controller.coupled: _LAYOUTS["legs"],
+                 ctl.Controller.global_sensing: _LAYOUTS["global"], ctl.Controller.both_sides: _LAYOUTS["both_sides"],
+                 ctl.Controller.monolithic: _LAYOUTS["monolithic"]}
 
 
 def _fitness(reason: int, measure: str, x0: float, x_end: float, feet0_x, feet_end_x) -> float:
@@ -97,6 +101,10 @@ def _record_columns(hidden_size: int) -> dict[str, tuple[slice, tuple[int, ...]]
         at += n
     cols["hidden"] = (slice(at, at + hidden_size), (hidden_size,))
     return cols
+
+
+if LOOP is not None:  # a loop built from another _loop.c than this Python expects is refused at once
+    native.check_conventions(LOOP, STOP_REASONS, sum(math.prod(shape) for shape in TRAJECTORY_FIELDS.values()), _LAYOUTS)
 
 
 def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | None = None,
@@ -162,14 +170,18 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
         def callback(t, position, orientation, angles, velocities, contact):
             on_step(world, t, BodyState(np.array(angles), list(velocities), position, orientation, contact))
 
-    steps_run, reason, x0, x_end, feet0, feet_end = loop.run(
-        world.native_client(), world.robot, world.ground, tuple(world.joints), tuple(world.dofs), tuple(world.feet),
-        _INPUT_LAYOUT[arch.controller], arch.n_nets, arch.n_inputs, arch.n_hidden, arch.cross,
-        net.w_hidden, net.w_output, initial_targets, np.ascontiguousarray(parts.initial), sense_gain, sense_offset,
-        motor_gain, motor_offset, kp, tau, min_z, max_yaw, n_steps, ep.initial_command_steps, ep.airborne_check_from,
-        arch.uses_global_sensors or feet_fitness, spec.network.position_input_scale, math.inf if tol is None else tol,
-        world.foot_offset is not None, world.foot_offset or 0.0, spec.physics.time_step,
-        rec, noise, pushes, callback, WORLD_FRAME, spec.network.heading_input == "mirrored")
+    steps_run, reason, x0, x_end, feet0, feet_end = native.run(loop, native.LoopArgs(
+        client=world.native_client(), body=world.robot, ground=world.ground, joints=tuple(world.joints),
+        dofs=tuple(world.dofs), feet=tuple(world.feet), input_layout=_INPUT_LAYOUT[arch.controller],
+        n_nets=arch.n_nets, n_inputs=arch.n_inputs, n_hidden=arch.n_hidden, cross=arch.cross,
+        w_hidden=net.w_hidden, w_output=net.w_output, initial_targets=initial_targets,
+        initial_outputs=np.ascontiguousarray(parts.initial), sense_gain=sense_gain, sense_offset=sense_offset,
+        motor_gain=motor_gain, motor_offset=motor_offset, kp=kp, max_torque=tau, fall_height=min_z, max_yaw=max_yaw,
+        steps=n_steps, initial_command_steps=ep.initial_command_steps, airborne_check_from=ep.airborne_check_from,
+        read_feet=arch.uses_global_sensors or feet_fitness, position_input_scale=spec.network.position_input_scale,
+        touch_tolerance=native.NO_TOLERANCE if tol is None else tol, merged_feet=world.foot_offset is not None,
+        foot_offset=world.foot_offset or 0.0, time_step=spec.physics.time_step, record=rec, noise=noise,
+        pushes=pushes, on_step=callback, world_frame=WORLD_FRAME, mirrored_heading=spec.network.heading_input == "mirrored"))
     traj = None
     if record:
         traj = {name: rec[:steps_run, at].reshape((steps_run,) + shape) for name, (at, shape) in cols.items()}

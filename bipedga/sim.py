@@ -11,7 +11,6 @@ import contextlib
 import ctypes
 import math
 import os
-import struct
 import sys
 import tempfile
 from dataclasses import dataclass
@@ -50,7 +49,8 @@ def _silenced(fd: int):
 with _silenced(2):  # its 'pybullet build time' banner on stderr, once per worker
     import pybullet as pb
 
-from bipedga.body import FOOT_LINKS, JOINT_NAMES, foot_drop, start_height  # noqa: E402 - after pybullet, imported quietly above
+from bipedga import native  # noqa: E402 - after pybullet, imported quietly above
+from bipedga.body import FOOT_LINKS, JOINT_NAMES, foot_drop, start_height  # noqa: E402
 from bipedga.errors import BipedgaError  # noqa: E402
 from bipedga.spec import Spec  # noqa: E402
 
@@ -238,17 +238,9 @@ class World:
         whose library no longer fits must fail every evaluation (and `make test`) at once.
         """
         if self._native is None:
-            loop = native_loop()
-            handles = _client_handles()
-            address = None
-            if handles is not None and 0 <= self.client < handles[1] and self.robot >= 0:
-                address = ctypes.c_void_p.from_address(handles[0] + 8 * self.client).value
-            if not address or loop.num_joints(address, self.robot) != pb.getNumJoints(self.robot, physicsClientId=self.client):
-                found = "no client handle array (sPhysicsClients1) in its symbol table" if handles is None else \
-                    f"client {self.client}'s handle does not see its biped"
-                raise BipedgaError(f"PyBullet {PYBULLET_VERSION} ({pb.__file__}): {found}, so bipedga's compiled "
-                                   f"step loop cannot drive it; install a PyBullet it was written for (3.2.x; 3.2.7 is tested)")
-            self._native = address
+            self._native = native.client_handle(native_loop(), _client_handles(), self.client, self.robot,
+                                                pb.getNumJoints(self.robot, physicsClientId=self.client),
+                                                f"{PYBULLET_VERSION} ({pb.__file__})")
         return self._native
 
     def foot_positions(self) -> np.ndarray:
@@ -312,37 +304,6 @@ class World:
             self.client = -1
 
 
-def elf_symbols(path: str, names: list[str]) -> dict[str, tuple[int, int]]:
-    """{name: (value, size)} of the named symbols in a 64-bit little-endian ELF file's symbol table (.symtab)."""
-    with open(path, "rb") as f:
-        head = f.read(64)
-        if head[:6] != b"\x7fELF\x02\x01":
-            return {}
-        shoff, = struct.unpack_from("<Q", head, 0x28)
-        shentsize, shnum = struct.unpack_from("<HH", head, 0x3A)
-        f.seek(shoff)
-        sections = [struct.unpack_from("<IIQQQQIIQQ", f.read(shentsize)) for _ in range(shnum)]
-        found: dict[str, tuple[int, int]] = {}
-        for sh in sections:
-            if sh[1] != 2:  # SHT_SYMTAB
-                continue
-            strtab = sections[sh[6]]
-            f.seek(strtab[4])
-            strings = f.read(strtab[5])
-            f.seek(sh[4])
-            symbols = np.frombuffer(f.read(sh[5]), dtype=np.dtype([("name", "<u4"), ("info", "u1"), ("other", "u1"),
-                                                                   ("shndx", "<u2"), ("value", "<u8"), ("size", "<u8")]))
-            for name in names:
-                at = strings.find(b"\0" + name.encode() + b"\0")
-                hit = symbols[symbols["name"] == at + 1] if at >= 0 else symbols[:0]
-                if len(hit) == 1:
-                    found[name] = (int(hit["value"][0]), int(hit["size"][0]))
-        return found
-
-
-_HANDLES: tuple[int, int] | None | bool = False  # not looked up yet
-
-
 def _pybullet_version() -> str:
     try:
         from importlib.metadata import version
@@ -352,24 +313,10 @@ def _pybullet_version() -> str:
         return f"(API {pb.getAPIVersion()})"
 
 
-def _compiled_loop():
-    """bipedga._loop bound to pybullet's C API, or the message saying why it is not."""
-    try:
-        from bipedga import _loop
-    except ImportError as exc:
-        return None, (f"bipedga's compiled step loop (bipedga/_loop.c) is not built ({exc}); "
-                      "rebuild it with a C compiler: make install (or pip install -e .)")
-    try:
-        _loop.bind(pb.__file__)
-    except RuntimeError as exc:
-        return None, f"PyBullet {PYBULLET_VERSION}: {exc}; bipedga's compiled step loop needs a PyBullet 3.2.x (3.2.7 is tested)"
-    return _loop, None
-
-
 #: PyBullet's installed version, for the messages that name it.
 PYBULLET_VERSION = _pybullet_version()
 #: The compiled step loop (bipedga/_loop.c) that runs every episode, or None with LOOP_MISSING saying why.
-LOOP, LOOP_MISSING = _compiled_loop()
+LOOP, LOOP_MISSING = native.load_loop(pb.__file__, PYBULLET_VERSION)
 #: pybullet.applyExternalForce's frame for a push given in world coordinates (World.apply_push).
 WORLD_FRAME = pb.WORLD_FRAME
 
@@ -382,20 +329,8 @@ def native_loop():
 
 
 def _client_handles() -> tuple[int, int] | None:
-    """(address, length) of pybullet's array of client handles in this process, or None if not found."""
-    global _HANDLES
-    if _HANDLES is False:
-        _HANDLES = None
-        try:
-            syms = elf_symbols(pb.__file__, ["b3ConnectPhysicsDirect", "sPhysicsClients1"])
-            lib = ctypes.CDLL(pb.__file__, mode=os.RTLD_NOLOAD | os.RTLD_NOW)
-            connect = ctypes.cast(lib.b3ConnectPhysicsDirect, ctypes.c_void_p).value
-        except (OSError, AttributeError, ValueError, struct.error):
-            return None
-        if len(syms) == 2 and connect:
-            value, size = syms["sPhysicsClients1"]
-            _HANDLES = (connect - syms["b3ConnectPhysicsDirect"][0] + value, size // 8)
-    return _HANDLES
+    """Where this process's pybullet keeps its client handles (native.client_handles), or None."""
+    return native.client_handles(pb.__file__)
 
 
 _WORLD: World | None = None

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bipedga import episode, sim
+from bipedga import episode, native, sim
 from bipedga import reference as loop_oracle
 from bipedga.errors import BipedgaError
 from bipedga.handmade import standing
@@ -50,7 +50,7 @@ def test_the_loop_is_built_and_drives_this_pybullet():
 
 
 def test_pybullets_handles_are_found_in_its_symbol_table():
-    syms = sim.elf_symbols(sim.pb.__file__, ["sPhysicsClients1", "b3ConnectPhysicsDirect", "no_such_symbol"])
+    syms = native.elf_symbols(sim.pb.__file__, ["sPhysicsClients1", "b3ConnectPhysicsDirect", "no_such_symbol"])
     assert set(syms) == {"sPhysicsClients1", "b3ConnectPhysicsDirect"}
     assert syms["sPhysicsClients1"][1] % 8 == 0 and syms["sPhysicsClients1"][1] >= 8  # an array of pointers
 
@@ -224,3 +224,23 @@ def test_committed_champions_replay_through_the_compiled_loop():
         spec = spec_from_text(champ.spec_text, source=str(path))
         r = episode.evaluate(spec, champ.genome)
         assert outcome(r) == (champ.fitness, champ.steps, champ.stop_reason), path
+
+
+def test_the_compiled_loop_and_python_agree_on_their_conventions():
+    """_loop.c exports what it assumes (stop-reason order, record row, input layouts); episode checks them at import."""
+    loop = sim.native_loop()
+    assert tuple(loop.STOP_REASONS) == episode.STOP_REASONS
+    assert sum(int(np.prod(s)) for s in episode.TRAJECTORY_FIELDS.values()) == loop.RECORD_FIELDS
+    assert dict(loop.INPUT_LAYOUTS) == episode._LAYOUTS
+
+
+@pytest.mark.parametrize("change", [{"STOP_REASONS": ("completed", "twist", "fall", "airborne", "unstable")},
+                                    {"RECORD_FIELDS": 40}, {"INPUT_LAYOUTS": {"legs": 1, "global": 0}}])
+def test_a_loop_that_disagrees_with_python_is_refused_by_name(change):
+    from types import SimpleNamespace
+
+    loop = sim.native_loop()
+    other = SimpleNamespace(**{"STOP_REASONS": loop.STOP_REASONS, "RECORD_FIELDS": loop.RECORD_FIELDS,
+                               "INPUT_LAYOUTS": loop.INPUT_LAYOUTS, **change})
+    with pytest.raises(ImportError, match="disagree on the"):
+        native.check_conventions(other, episode.STOP_REASONS, loop.RECORD_FIELDS, episode._LAYOUTS)
