@@ -20,7 +20,7 @@ from bipedga.spec import load_spec
 PAPER_STEPS = 5000  # the paper re-ran its champions for this many steps
 MISSING = "\u2014"
 
-#: The paper's own results (Section 5; shared/paper/PARAMETERS.md), by controller, in the rows' order.
+#: The paper's own results (Section 5; docs/paper-parameters.md), by controller, in the rows' order.
 PAPER: dict[str, dict[str, str]] = {
     "decoupled": {
         "replicates": "6", "generations": "300", "stable walkers": "5 of 6",
