@@ -236,16 +236,6 @@ def test_paper_scale_experiments(repo, name, controller):
     assert (s.ga.n_keep, s.ga.n_crossover, s.ga.n_mutants) == (100, 50, 50)
 
 
-def test_readme_spec_reference_is_the_generated_table():
-    """README's spec reference is spec.reference_table() verbatim, so docs cannot drift from the model."""
-    from pathlib import Path
-
-    from bipedga.spec import reference_table
-
-    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
-    assert reference_table() in readme
-
-
 def test_reference_table_keeps_small_defaults():
     """A default far below 1e-6 (the solver's residual threshold, 1e-7) prints as itself, not as 0.0,
     and π/7 still prints to six significant digits."""

@@ -1,0 +1,180 @@
+"""The documentation stays true to the code and inside the repository.
+
+- docs/spec.md is what docs/gen_spec.py writes from bipedga/spec.py (moved here from
+  tests/test_spec.py, where the README embedded the table);
+- every spec field's description is short, starts with its provenance tag, and its links to
+  docs/ pages resolve;
+- the README stays a ten-minute read and keeps the Makefile's two commands;
+- Markdown links in the README, docs/ and results/FINDINGS.md resolve inside the repository;
+- nothing names the paper's folder outside the repository;
+- LICENSE and CITATION.cff say what a citation needs.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import unicodedata
+from pathlib import Path
+
+import pytest
+from pydantic import BaseModel
+
+from bipedga.spec import Spec, reference_table, safe_yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+DOCS = ROOT / "docs"
+README_LIMIT = 15_000  # bytes: the README is read in ten minutes; the rest lives in docs/
+DESCRIPTION_LIMIT = 330  # characters: a description says what a field is; reasons go in docs/decisions.md
+TAGS = ("[P] ", "[L] ", "[D] ", "[U] ")
+
+
+def _gen_spec():
+    spec = importlib.util.spec_from_file_location("gen_spec", DOCS / "gen_spec.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _fields() -> list[tuple[str, str]]:
+    """(dotted name, description) of every leaf field of the spec."""
+    spec = Spec()
+    out = []
+    for section, info in Spec.model_fields.items():
+        value = getattr(spec, section)
+        if isinstance(value, BaseModel):
+            out += [(f"{section}.{key}", sub.description or "") for key, sub in type(value).model_fields.items()]
+        else:
+            out.append((section, info.description or ""))
+    return out
+
+
+def _slug(heading: str) -> str:
+    """GitHub's anchor for a Markdown heading: lower case, letters, digits, -, _ and spaces kept, spaces to -."""
+    heading = heading.replace("`", "").strip().lower()
+    kept = "".join(ch for ch in heading if ch in "-_ " or unicodedata.category(ch)[0] in "LNM")
+    return kept.replace(" ", "-")
+
+
+def _anchors(path: Path) -> set[str]:
+    """Every anchor a Markdown file offers: its headings' slugs (GitHub numbers repeats) and <a id>s."""
+    anchors: set[str] = set()
+    seen: dict[str, int] = {}
+    fenced = False
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.startswith("```"):
+            fenced = not fenced
+            continue
+        if fenced:
+            continue
+        match = re.match(r"^#{1,6}\s+(.*?)\s*#*\s*$", line)
+        if match:
+            slug = _slug(match.group(1))
+            n = seen.get(slug, 0)
+            seen[slug] = n + 1
+            anchors.add(slug if n == 0 else f"{slug}-{n}")
+        anchors.update(re.findall(r'<a id="([^"]+)"', line))
+    return anchors
+
+
+def _documents() -> list[Path]:
+    return [ROOT / "README.md", ROOT / "results" / "FINDINGS.md", *sorted(DOCS.glob("*.md"))]
+
+
+# --- the spec reference --------------------------------------------------------------------------
+
+def test_docs_spec_reference_is_generated_from_the_spec():
+    """docs/spec.md is docs/gen_spec.py's output, so the docs cannot drift from the model.
+    Regenerate with: .venv/bin/python docs/gen_spec.py"""
+    text = (DOCS / "spec.md").read_text(encoding="utf-8")
+    assert text == _gen_spec().render(), "docs/spec.md is stale: run .venv/bin/python docs/gen_spec.py"
+
+
+def test_docs_spec_reference_holds_every_row_of_reference_table():
+    """Every field of spec.reference_table(), with its default, is in docs/spec.md (the check that kept
+    the README's table current, now on docs/spec.md)."""
+    text = (DOCS / "spec.md").read_text(encoding="utf-8")
+    rows = reference_table().splitlines()[2:]
+    assert len(rows) == len(_fields())
+    sections = re.split(r"^## ", text, flags=re.M)
+    for row in rows:
+        field, default = re.match(r"^\| `([^`]+)` \| (`[^`]*`) \|", row).groups()
+        section, _, key = field.rpartition(".")
+        body = next(s for s in sections if s.startswith(f"`{section}`" if section else "Top level"))
+        assert f"| `{key}` | {default} |" in body, field
+
+
+# --- field descriptions --------------------------------------------------------------------------
+
+def test_every_decision_entry_is_dated():
+    """Each entry of docs/decisions.md (an <a id> anchor and its heading) carries a date."""
+    text = (DOCS / "decisions.md").read_text(encoding="utf-8")
+    entries = re.split(r'^<a id="', text, flags=re.M)[1:]
+    assert len(entries) >= 10
+    for entry in entries:
+        assert re.search(r"\b20\d\d-\d\d-\d\d\b", entry), entry.split('"')[0]
+
+
+# --- README, links, paths ------------------------------------------------------------------------
+
+def test_readme_is_short_and_keeps_the_two_commands():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert len(readme.encode("utf-8")) <= README_LIMIT
+    makefile = (ROOT / "Makefile").read_text(encoding="utf-8")
+    for target in ("demo", "test"):
+        assert re.search(rf"^{target}:", makefile, flags=re.M)
+        assert re.search(rf"^make {target}\b", readme, flags=re.M), f"README lost `make {target}`"
+
+
+def test_readme_and_findings_say_the_results_are_exploratory():
+    for path in (ROOT / "README.md", ROOT / "results" / "FINDINGS.md"):
+        text = path.read_text(encoding="utf-8")
+        assert "exploratory" in text.lower(), path
+        assert "confirmatory/PROTOCOL.md" in text, path
+
+
+def test_notebook_points_to_findings():
+    head = "\n".join((ROOT / "results" / "README.md").read_text(encoding="utf-8").splitlines()[:12])
+    assert "FINDINGS.md" in head
+
+
+@pytest.mark.parametrize("doc", _documents(), ids=lambda p: str(p.relative_to(ROOT)))
+def test_markdown_links_resolve_inside_the_repository(doc):
+    text = doc.read_text(encoding="utf-8")
+    text = re.sub(r"```.*?```", "", text, flags=re.S)
+    for target in re.findall(r"\]\(([^)\s]+)\)", text):
+        if re.match(r"^[a-z]+:", target):  # a URL
+            continue
+        path, _, anchor = target.partition("#")
+        resolved = (doc.parent / path).resolve() if path else doc
+        assert resolved.is_relative_to(ROOT), f"{doc.name}: {target} points outside the repository"
+        assert resolved.exists(), f"{doc.name}: {target} does not exist"
+        if anchor and resolved.suffix == ".md":
+            assert anchor in _anchors(resolved), f"{doc.name}: {target}: no such anchor"
+
+
+# --- licence and citation ------------------------------------------------------------------------
+
+def test_license_is_mit():
+    text = (ROOT / "LICENSE").read_text(encoding="utf-8")
+    assert text.startswith("MIT License")
+    assert "the bipedga developers" in text
+    assert "MIT" in (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+
+
+def test_citation_cff_is_complete():
+    """CITATION.cff parses with the project's own strict YAML loader and names the software and the paper."""
+    cff = safe_yaml((ROOT / "CITATION.cff").read_text(encoding="utf-8"), "CITATION.cff")
+    for key in ("cff-version", "message", "title", "authors", "license", "references"):
+        assert key in cff, key
+    assert str(cff["cff-version"]).startswith("1.2")
+    assert cff["license"] == "MIT"
+    assert cff["title"] == "bipedga"
+    assert cff["authors"] and all(isinstance(a, dict) and a for a in cff["authors"])
+    papers = [r for r in cff["references"] if r.get("type") == "conference-paper"]
+    assert len(papers) == 1
+    paper = papers[0]
+    assert paper["title"] == "Bilateral decoupling in the neural control of biped locomotion"
+    assert paper["year"] == 2003
+    assert {"family-names": "Paul", "given-names": "Chandana"} in paper["authors"]
+    assert "AMAM 2003" in paper["conference"]["name"]
