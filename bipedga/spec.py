@@ -1,7 +1,10 @@
 """The experiment spec: every setting of a run, declared once, with its default and where it comes from.
 
-Tags in the descriptions follow shared/paper/PARAMETERS.md: [P] readable in the paper,
+Tags in the descriptions follow docs/paper-parameters.md: [P] readable in the paper,
 [L] from the same lab's code, [D] decoded from garbled glyphs, [U] unknown, chosen here.
+A description says what its field is; why a chosen default is what it is, with its evidence
+and date, is in docs/decisions.md (the description links to the entry). docs/spec.md is
+generated from these fields: `.venv/bin/python docs/gen_spec.py`.
 This module is the only one that imports YAML.
 """
 
@@ -38,11 +41,11 @@ class _Section(BaseModel):
 class BodySpec(_Section):
     """Geometry and masses of the biped (Table 1 of the paper)."""
 
-    segment_length: float = Field(1.6, gt=0, le=100, description="[L] Length of each upper and lower leg, ul (Table 1's 'h = 8 ul' is 8 socket radii).")
+    segment_length: float = Field(1.6, gt=0, le=100, description="[L] Length of each upper and lower leg, ul (Table 1's 'h = 8 ul' read as 8 socket radii). See docs/decisions.md#body-scale.")
     socket_radius: float = Field(0.2, gt=0, le=100, description="[P] Radius of the spherical hip and knee sockets, ul.")
     socket_mass: float = Field(1.0, gt=0, le=1e4, description="[P] Mass of each socket, um (the unit of mass).")
-    knee_height: float = Field(1.8, gt=0, le=100, description="[L] Height of the knee axis above the ground in the start pose, ul; the hips are one segment higher (3.4 ul) and the foot's axis lies foot_radius above the ground, so the lower leg's end sits inside the foot.")
-    hip_separation: float = Field(1.6, gt=0, le=100, description="[L] Distance between the two hip joints, ul (the waist's length).")
+    knee_height: float = Field(1.8, gt=0, le=100, description="[L] Height of the knee axis above the ground in the start pose, ul; the hips are one segment higher (3.4 ul), and the lower leg's end sits inside the foot, whose axis lies foot_radius above the ground.")
+    hip_separation: float = Field(1.6, gt=0, le=100, description="[L] Distance between the two hip joints, ul (the waist's length). See docs/decisions.md#body-scale.")
     foot_radius: float = Field(0.4, gt=0, le=100, description="[P] Radius of the cylindrical feet, ul.")
     foot_length: float = Field(0.8, gt=0, le=100, description="[P] Length of the feet along the walking direction, ul.")
     foot_mass: float = Field(1.0, gt=0, le=1e4, description="[P] Mass of each foot, um.")
@@ -51,7 +54,7 @@ class BodySpec(_Section):
     hip_pitch_range: tuple[float, float] = Field((-math.pi / 7, math.pi / 7), description="[D] Hip pitch range of motion, rad; positive is flexion (foot forward). Alternatives in the paper's glyphs: +-pi/9, +-pi/4.")
     hip_roll_range: tuple[float, float] = Field((-math.pi / 12, math.pi / 12), description="[D] Hip roll range of motion, rad; positive is abduction (foot outward) on both sides. Alternatives: pi/10, pi/14, pi/18.")
     knee_range: tuple[float, float] = Field((-math.pi / 2, 0.0), description="[D] Knee range of motion from the upper leg's axis, rad; negative is flexion (foot backward).")
-    self_collision: bool = Field(True, description="[U] Whether the two legs collide with each other (links of one leg never collide with their own ancestors).")
+    self_collision: bool = Field(True, description="[U] Whether the two legs collide with each other (links of one leg never collide with their own ancestors). See docs/decisions.md#smaller-choices.")
 
     @model_validator(mode="after")
     def _ranges_ordered(self) -> BodySpec:
@@ -69,9 +72,9 @@ class BodySpec(_Section):
 class ActuatorSpec(_Section):
     """The torsional actuators of Eq. (1): velocity proportional to the angle error, torque capped."""
 
-    kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s. Screened (results/README.md, screen 34: decoupled, torque 75, friction 5, 60 generations): 2 and 5 evolve 3 of 6 walkers each, the lab's 3 evolves 6 of 6.")
-    output_map: Literal["range", "scale"] = Field("range", description="[U] How a motor output o in [-1, 1] becomes a desired angle: 'range', linearly onto the joint's range (o = 0 is its middle); or 'scale', the lab's later code, a pure scale o * max(|low|, |high|) (o = 0 is straight, and half of the knee's outputs press it against its straight stop). The paper: outputs 'are scaled to fit the range'.")
-    max_torque: float = Field(75.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2. The paper: 'relatively low'. Chosen by screening (README, 'Which defaults are recovered'; results/README.md, screens 4, 8, 25, 39): below 60 the paper's GA finds only lunges (0 walkers of 24 replicates at 30-55, weight x 3; about 57 lets the stance hip roll carry the body on one leg); at weight x 1 (the default) 60 still gives 1 of 6 global-sensing walkers at 60 generations, a lucky draw, against 3 of 4 at 75, so 75 is the least ceiling screened at which both conditions walk. 60 was the default before 2026-12-20.")
+    kp: float = Field(3.0, gt=0, description="[L] Gain from angle error to commanded joint velocity, 1/s (the lab's later code). See docs/decisions.md#actuator-gain.")
+    output_map: Literal["range", "scale"] = Field("range", description="[U] How a motor output o in [-1, 1] becomes a desired angle: 'range', linearly onto the joint's range (o = 0 is its middle); 'scale', the lab's later code, o * max(abs(low), abs(high)) (o = 0 is straight). See docs/decisions.md#output-map.")
+    max_torque: float = Field(75.0, gt=0, description="[U] Torque ceiling of every actuator, um*ul^2/s^2 (the paper: 'relatively low'). See docs/decisions.md#torque-ceiling.")
 
 
 class PhysicsSpec(_Section):
@@ -79,16 +82,16 @@ class PhysicsSpec(_Section):
 
     time_step: float = Field(0.008, gt=0, le=0.05, description="[L] Physics time step, s (0.01 is the alternative).")
     gravity: float = Field(9.8, ge=0, description="[L] Gravitational acceleration, ul/s^2.")
-    friction: float = Field(1.0, ge=0, description="[U] Coulomb friction coefficient of ground and feet ('high', about 1 or more).")
-    restitution: float = Field(0.0, ge=0, le=1, description="[U] Restitution of ground contacts (no bounce).")
-    spinning_friction: float = Field(0.2, ge=0, le=10, description="[U] Torsional friction of a foot on the ground (PyBullet's spinningFriction, set on the ground; a length, ul: the torque that resists a foot's turn about the contact normal, per unit of normal force). 0.2 is a cylinder foot lying along its whole length (friction x length / 4 for a line contact of length 0.8). PyBullet's default, 0, lets a foot that touches at one point (most steps) pivot freely about the vertical. Chosen by screening (README, 'Which defaults are recovered'; results/README.md, screens 15, 15b, 16): at the paper's budget (decoupled, 6 replicates, 300 generations) 4 of 6 final champions walk 5000 steps at 0.2, none of 36 classed champions (generations 60-300) twists and the final heading stays within 0.15 rad on average; at 0, 1 of 6 final champions walk and 2 twist off after step 3800 (over generations 60-300 both walk in about half: 18 and 17 of 36). Global sensing with the paper's inputs walks at neither (0 of 6 at 60 generations). Strides are longer at 0.2 (0.73 against 0.50 ul).")
-    linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default).")
-    angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default).")
-    solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default). Fewer are cheaper (10: the bare physics at 0.58 of this with merged legs) but leave friction unconverged: screen 2 evolved champions that slide 3-4.6 ul over 5000 steps with both feet down 99 % of the time at 10 and 20 iterations, and stand or fall at 50 (results/README.md).")
-    solver_residual_threshold: float = Field(1e-7, ge=0, le=1e6, description="[U] The constraint solver stops iterating early once its squared residual falls below this (PyBullet's solverResidualThreshold; its default). Larger values are cheaper only when they change the motion: on the existence walker 1e-2 saved about 10 % of the step and 1 saved 40 % but walked 2.9 instead of 9.8 ul; at 1e-2 results/previous_defaults/decoupled_w3_tau60's replicate-1 champion falls at step 1214 instead of walking 37.3 ul (README, Performance).")
-    merge_fixed_links: bool = Field(True, description="[U] Each leg's knee socket, lower leg and foot (joined by fixed joints) are one link with their combined mass, centre of mass and inertia and all three collision shapes: the same rigid body, two links fewer for the solver. The foot's touch sensor reads that link's contacts, the foot's position is its cylinder's centre. false: three links, as runs stored before issue 14.")
-    cone_friction: bool = Field(True, description="[U] PyBullet's implicit cone friction (true, its default); false: the cheaper pyramid approximation.")
-    constraint_solver: Literal["si", "mlcp_pgs", "mlcp_dantzig"] = Field("si", description="[U] PyBullet's constraint solver (constraintSolverType): 'si', its default sequential-impulse multibody solver (solver_iterations sweeps); 'mlcp_pgs' and 'mlcp_dantzig', its mixed-LCP solvers (projected Gauss-Seidel; Dantzig's direct pivoting). Both MLCP solvers cost about 0.6 of 'si' per step on this body but move it differently: the existence walker walks 9.7 (PGS) and 2.9 ul (Dantzig) instead of 7.0 in 2000 steps, and results/previous_defaults/decoupled_w3_tau60's four walkers stop under both (benchmarks/solver_types.py; README, Performance).")
+    friction: float = Field(1.0, ge=0, description="[U] Coulomb friction coefficient of ground and feet ('high', about 1 or more). See docs/decisions.md#world.")
+    restitution: float = Field(0.0, ge=0, le=1, description="[U] Restitution of ground contacts (no bounce). See docs/decisions.md#world.")
+    spinning_friction: float = Field(0.2, ge=0, le=10, description="[U] Torsional friction of a foot on the ground, ul (PyBullet's spinningFriction, set on the ground): the torque that resists a foot's turn about the contact normal, per unit of normal force; PyBullet's default is 0. See docs/decisions.md#spinning-friction.")
+    linear_damping: float = Field(0.04, ge=0, description="[U] Linear velocity damping of every link (PyBullet's default). See docs/decisions.md#world.")
+    angular_damping: float = Field(0.04, ge=0, description="[U] Angular velocity damping of every link (PyBullet's default). See docs/decisions.md#world.")
+    solver_iterations: int = Field(50, ge=1, le=1000, description="[U] Constraint solver iterations per step (PyBullet's default); fewer are cheaper but leave friction unconverged. See docs/decisions.md#solver-iterations.")
+    solver_residual_threshold: float = Field(1e-7, ge=0, le=1e6, description="[U] The constraint solver stops iterating early once its squared residual falls below this (PyBullet's solverResidualThreshold; its default). See docs/decisions.md#pybullet-solver.")
+    merge_fixed_links: bool = Field(True, description="[U] Each leg's knee socket, lower leg and foot (joined by fixed joints) are one link with their combined mass, centre of mass, inertia and collision shapes; false: three links, as runs stored before issue 14. See docs/decisions.md#merged-links.")
+    cone_friction: bool = Field(True, description="[U] PyBullet's implicit cone friction (true, its default); false: the cheaper pyramid approximation. See docs/decisions.md#pybullet-solver.")
+    constraint_solver: Literal["si", "mlcp_pgs", "mlcp_dantzig"] = Field("si", description="[U] PyBullet's constraint solver (constraintSolverType): 'si', its default sequential-impulse multibody solver; 'mlcp_pgs' and 'mlcp_dantzig', its mixed-LCP solvers (projected Gauss-Seidel; Dantzig's direct pivoting). See docs/decisions.md#pybullet-solver.")
 
 
 class EpisodeSpec(_Section):
@@ -98,12 +101,12 @@ class EpisodeSpec(_Section):
     initial_command_steps: int = Field(10, ge=0, description="[P] Steps during which the genome's 6 initial commands are held before the networks take over.")
     max_yaw: float = Field(0.9, gt=0, description="[P] Stop when the waist turns more than this from its initial heading, rad (a twist).")
     fall_height: float | None = Field(None, description="[P] Stop when the waist's centre of mass falls below this height, ul; default (null) is the initial knee height.")
-    airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop).")
-    fitness: Literal["waist", "feet", "rear_foot", "rearmost"] = Field("rearmost", description="[U] Which point's forward travel along the initial heading (ul), at the end of the evaluation, is the paper's 'distance the biped travelled': 'rearmost' (default), the least of the waist's and both feet's travel, how far the whole biped got, so that no fall pays; 'waist', the waist's centre of mass (a forward fall pays about 3 ul, and walkers evolved to dive at the end); 'feet', the mean of the feet's centres (a backward fall that kicks the feet forward pays); 'rear_foot', the foot further back. Evidence: results/README.md.")
-    touch_tolerance: float | None = Field(1e-3, ge=0, le=1, description="[U] A foot touches the ground when one of its contact points lies closer than this, ul. PyBullet also reports points up to its contact margin (about 0.02) apart, which would let a hopping foot read as touching and pass the airborne stop; null counts every reported point (runs stored before this field).")
-    sensor_noise: float = Field(0.0, ge=0, le=10, description="[U] Not in the paper (a named option, never a default): std of Gaussian noise added to every scaled joint-angle sensor at every step the networks drive, in every episode under this spec (evaluation, champion recording, replay; a robustness test's noise adds to it). One fixed stream (episode.sensor_noise_seed) for every genome, so an evaluation stays a deterministic function of the genome and selection sees a gait that survives perturbed sensing instead of one exact trajectory. 0: the paper's noise-free world.")
+    airborne_check_from: int = Field(10, ge=0, description="[U] First step at which both feet off the ground stops the evaluation (a run or hop). See docs/decisions.md#smaller-choices.")
+    fitness: Literal["waist", "feet", "rear_foot", "rearmost"] = Field("rearmost", description="[U] Which point's forward travel along the initial heading (ul) at the end of the evaluation is the paper's 'distance the biped travelled': 'rearmost' (the least of the waist's and both feet's), 'waist', 'feet' (their mean) or 'rear_foot'. See docs/decisions.md#fitness-rearmost.")
+    touch_tolerance: float | None = Field(1e-3, ge=0, le=1, description="[U] A foot touches the ground when one of its contact points lies closer than this, ul; null counts every point PyBullet reports (runs stored before this field). See docs/decisions.md#touch-tolerance.")
+    sensor_noise: float = Field(0.0, ge=0, le=10, description="[U] Not in the paper (a named option, never a default): std of Gaussian noise added to every scaled joint-angle sensor at every step the networks drive, from one fixed stream, in every episode under this spec; 0 is the paper's noise-free world. See docs/decisions.md#noise-free-world.")
     sensor_noise_seed: int = Field(0, ge=0, le=2**63 - 1, description="[U] Seed of episode.sensor_noise's stream (the same stream a robustness disturbance of that noise and seed draws).")
-    sensor_noise_redraw: bool = Field(False, description="[U] Not in the paper (a named option, never a default; needs episode.sensor_noise): generation g of the GA evaluates in stream sensor_noise_seed + g, a new draw each generation, and re-evaluates its kept genomes in it too (a change to the paper's GA, which keeps their fitness), so that selection sees the noise's distribution rather than one draw. A champion file holds the spec of the stream it was scored in (its seed, redraw off), so it replays its fitness.")
+    sensor_noise_redraw: bool = Field(False, description="[U] Not in the paper (a named option, never a default; needs episode.sensor_noise): generation g evaluates, and re-scores its kept genomes, in stream sensor_noise_seed + g. See docs/decisions.md#noise-free-world.")
 
     @model_validator(mode="after")
     def _redraw_needs_noise(self) -> EpisodeSpec:
@@ -115,9 +118,9 @@ class EpisodeSpec(_Section):
 class NetworkSpec(_Section):
     """How genes become the networks' synaptic weights and what scale the inputs have."""
 
-    weight_scale: float = Field(1.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this; 1, the literal reading (the paper bounds genome values and says nothing of a scale). Under the rearmost fitness and torque 75 it evolves robust walkers at the paper's speed that the GA keeps to generation 300 (results/README.md sections 32 and 34): at the paper's budget 5 of 6 decoupled and 5 of 6 global-sensing final champions walk 5000 steps, all ten robust (20 of 20 re-runs perturbed by 1e-9 walk), against 4 and 1 of 6 at x 3. x 3, the default before 2026-12-20 (chosen when the fitness was the waist's travel and the torque 45, where x 1 had evolved no walker in 36 replicates), evolved gaits twice as fast that the GA traded for fragile ones (the late loss): 4 and 1 walkers of 6 at the paper's budget.")
-    position_input_scale: float = Field(0.001, gt=0, le=100, description="[U] Global sensing's WP and FP inputs are the forward positions (ul) times this. The paper: 'proportional to position without further normalisation', which gives no constant; 1 reads it as ul. Inputs that grow without bound as the biped travels become a clock the networks time their gait by, which ends it (results/README.md sections 17, 21-23): at x 1 global sensing walks in 1 of 6 at 60 generations under weight x 1 (screen 38; 3 of the 5 others walk once the positions are frozen) and in 1-2 of 6 at the paper's budget under x 3; the smaller the constant the more walkers (screens 32-33). x 0.001 keeps them in the network at a thousandth and is the default since 2026-12-20 (1 before).")
-    heading_input: Literal["magnitude", "mirrored"] = Field("magnitude", description="[P] Global sensing's WO input: 'magnitude', the paper's absolute turn of the waist from its initial yaw, capped at episode.max_yaw, in [0, 0.9] and the same for both legs (it says how far the biped veered, not to which side); 'mirrored', the signed deviation capped at +-max_yaw in the legs' mirrored (anatomical) convention, positive when the waist has turned toward the network's own side, so that two identical networks can steer.")
+    weight_scale: float = Field(1.0, gt=0, le=100, description="[U] Each synaptic weight is its gene (in [-1, 1]) times this; 1 is the literal reading. See docs/decisions.md#weight-scale.")
+    position_input_scale: float = Field(0.001, gt=0, le=100, description="[U] Global sensing's WP and FP inputs are the forward positions (ul) times this; the paper gives no constant (1 reads them in ul). See docs/decisions.md#position-inputs.")
+    heading_input: Literal["magnitude", "mirrored"] = Field("magnitude", description="[P] Global sensing's WO input: 'magnitude', the paper's unsigned turn of the waist from its initial yaw, capped at episode.max_yaw and the same for both legs; 'mirrored', the signed turn toward the network's own side, capped at +-max_yaw. See docs/decisions.md#heading-input.")
 
 
 class GASpec(_Section):
@@ -129,7 +132,7 @@ class GASpec(_Section):
     crossover_fraction: float = Field(0.25, ge=0, lt=1, description="[D] Fraction of the population made by pairwise one-point crossover (25 pairs, 50 children of 200); the rest of the new genomes are mutated copies.")
     tournament_size: int = Field(3, ge=1, le=1000, description="[P] Tournament size for choosing parents among the kept genomes.")
     mutations_per_genome: float = Field(7.0, gt=0, description="[P] Mean number of genes replaced in a mutated copy; each gene mutates with probability this / genome length.")
-    mutate_crossover_children: bool = Field(False, description="[U] Whether crossover children are also mutated.")
+    mutate_crossover_children: bool = Field(False, description="[U] Whether crossover children are also mutated. See docs/decisions.md#smaller-choices.")
     decimals: int = Field(2, ge=0, le=15, description="[P] Gene values are rounded to this many decimals.")
 
     @model_validator(mode="after")

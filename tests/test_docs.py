@@ -104,7 +104,34 @@ def test_docs_spec_reference_holds_every_row_of_reference_table():
         assert f"| `{key}` | {default} |" in body, field
 
 
+def test_docs_spec_reference_rows_are_readable():
+    """One table per section and no row longer than a screen's worth or two."""
+    text = (DOCS / "spec.md").read_text(encoding="utf-8")
+    assert max(len(line) for line in text.splitlines()) < 450
+    for section in Spec.model_fields:
+        if isinstance(getattr(Spec(), section), BaseModel):
+            assert f"## `{section}`" in text
+
+
 # --- field descriptions --------------------------------------------------------------------------
+
+def test_descriptions_are_short_and_tagged():
+    long = {name: len(d) for name, d in _fields() if len(d) > DESCRIPTION_LIMIT}
+    assert not long, f"descriptions over {DESCRIPTION_LIMIT} characters (reasons go in docs/decisions.md): {long}"
+    untagged = [name for name, d in _fields() if name != "name" and not d.startswith(TAGS)]
+    assert not untagged, f"descriptions without a provenance tag: {untagged}"
+
+
+def test_description_links_resolve():
+    """'See docs/decisions.md#spinning-friction.' names a page and an anchor that exist."""
+    links = [(name, page, anchor) for name, d in _fields()
+             for page, anchor in re.findall(r"\bdocs/([\w-]+\.md)(?:#([\w-]+))?", d)]
+    assert links, "no description links to docs/"
+    for name, page, anchor in links:
+        assert (DOCS / page).is_file(), f"{name}: docs/{page} does not exist"
+        if anchor:
+            assert anchor in _anchors(DOCS / page), f"{name}: docs/{page} has no anchor #{anchor}"
+
 
 def test_every_decision_entry_is_dated():
     """Each entry of docs/decisions.md (an <a id> anchor and its heading) carries a date."""
@@ -151,6 +178,21 @@ def test_markdown_links_resolve_inside_the_repository(doc):
         assert resolved.exists(), f"{doc.name}: {target} does not exist"
         if anchor and resolved.suffix == ".md":
             assert anchor in _anchors(resolved), f"{doc.name}: {target}: no such anchor"
+
+
+def test_nothing_names_a_path_outside_the_repository():
+    """The paper's recovered parameters live in docs/paper-parameters.md, not in a folder beside the clone."""
+    outside = "shared" + "/paper"
+    suffixes = {".md", ".py", ".yaml", ".yml", ".toml", ".cff", ".txt", ".sh", ".cfg", ".c", ".urdf"}
+    skip = {".git", ".venv", "runs", "build", "node_modules", ".pytest_cache", ".ruff_cache"}
+    hits = []
+    for path in ROOT.rglob("*"):
+        rel = path.relative_to(ROOT)
+        if rel.parts[0] in skip or rel.parts[0].endswith(".egg-info") or not path.is_file():
+            continue
+        if path.suffix in suffixes and outside in path.read_text(encoding="utf-8", errors="replace"):
+            hits.append(str(rel))
+    assert not hits, f"files naming {outside}: {hits}"
 
 
 # --- licence and citation ------------------------------------------------------------------------
