@@ -420,7 +420,7 @@ def dump_spec(spec: Spec) -> str:
 
 
 def reference_table() -> str:
-    """Markdown table of every spec field with its default and description (the README's spec reference)."""
+    """Markdown table of every spec field with its default and description (docs/spec.md, made by docs/gen_spec.py)."""
     import json
 
     def show(v: Any) -> str:

@@ -1,4 +1,4 @@
-"""The HDF5 run store (the only module that imports h5py); its layout is documented in README.md.
+"""The HDF5 run store (the only module that imports h5py); its layout is documented in docs/format.md.
 
 No file on disk is ever modified in place. HDF5 is not crash-safe when it updates a file
 (its metadata is written in many pieces, and some of it before a flush), so a process

@@ -1,4 +1,4 @@
-# A control condition at the paper's scale (both_sides; see README for its wiring).
+# A control condition at the paper's scale (both_sides; see docs/model.md#networks for its wiring).
 name: both_sides
 controller: both_sides
 ga:

@@ -1,4 +1,4 @@
-# A control condition at the paper's scale (coupled; see README for its wiring).
+# A control condition at the paper's scale (coupled; see docs/model.md#networks for its wiring).
 name: coupled
 controller: coupled
 ga:

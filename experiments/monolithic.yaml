@@ -1,4 +1,4 @@
-# A control condition at the paper's scale (monolithic; see README for its wiring).
+# A control condition at the paper's scale (monolithic; see docs/model.md#networks for its wiring).
 name: monolithic
 controller: monolithic
 ga:

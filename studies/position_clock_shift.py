@@ -2,7 +2,7 @@
 
     .venv/bin/python -m studies.position_clock_shift CHAMPION.h5_OR_RUN_DIR... [--from-step 2000] [--steps 5000] [--csv OUT.csv]
 
-position_clock.py scales the WP and FP inputs and finds the gaits tuned to them. This asks the
+studies/position_input_scaling.py scales the WP and FP inputs and finds the gaits tuned to them. This asks the
 question the late loss poses: past step --from-step (the evaluation's end by default), each
 champion's networks are fed WP and FP shifted back by the waist's travel since that step. WP
 then reads what it read at that step for ever after, and FP - WP (the foot's place relative to

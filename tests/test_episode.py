@@ -167,7 +167,7 @@ def test_symmetric_fall_is_a_fall_not_a_twist(make_spec, make_genome):
 
 
 def test_angle_sensors_are_the_linear_map_of_the_true_angle_past_the_joint_limits(make_spec, make_genome):
-    """Chosen behaviour (README): a joint overrunning its soft stop reports its true angle, slightly beyond +-1."""
+    """Chosen behaviour (docs/decisions.md, smaller choices): a joint overrunning its soft stop reports its true angle, slightly beyond +-1."""
     names = ctl.gene_names("decoupled")
     w = np.zeros(51)
     for i, src in enumerate(("hip_roll", "hip_pitch", "knee")):

@@ -1,4 +1,4 @@
-# A screening sweep of the torque ceiling (README, "Sweeps"): the paper's decoupled experiment at a
+# A screening sweep of the torque ceiling (docs/sweeps.md): the paper's decoupled experiment at a
 # screening budget, 3 replicates per point with the same seeds, each champion re-run for 5000 steps.
 #   bipedga sweep experiments/sweeps/example.yaml --out runs/sweeps/torque
 base: ../decoupled.yaml

@@ -6,7 +6,7 @@
 # departure from the paper's 2000 steps, never a default: it asks whether the horizon is the
 # cause. Global sensing with the paper's inputs (positions x 1), the paper's 300 generations.
 # Control: results/global_sensing (2000 steps), the same seed. Champions are re-run for 5000
-# steps, the issue's bar; walker_check.py --steps 8000 can ask whether they outlast their horizon.
+# steps, the issue's bar; studies/walker_check.py --steps 8000 can ask whether they outlast their horizon.
 #   bipedga sweep experiments/sweeps/screen22.yaml --out runs/sweeps/screen22
 base: ../global_sensing.yaml
 grid:
