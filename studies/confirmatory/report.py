@@ -1,0 +1,286 @@
+"""Re-derive every number of the confirmatory study from its committed champions, and write REPORT.md.
+
+    .venv/bin/python -m studies.confirmatory.report [results/confirmatory] [--workers 2]
+
+Each committed final champion (ARM/replicate-NN/best.h5) is re-run as the protocol's section 4
+says (studies.confirmatory.classify; about 20 s of one core each) and arm 1's generation-150
+champions by re-run A alone; the rows go to ARM/classes.csv and arm1's control to
+c1_decoupled/control_generation150.csv, and REPORT.md is written from them by the rules of
+sections 5 and 6. An arm with fewer replicates than the protocol planned is reported as interim
+and decides no claim.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+from scipy.stats import binomtest, fisher_exact, mannwhitneyu
+
+from bipedga import episode
+from bipedga.spec import load_spec, spec_from_text
+from bipedga.store import read_champion
+from studies.confirmatory.classify import STEPS_A, classify
+from studies.walker_check import check
+
+ARMS = {  # arm number: (directory, planned replicates)
+    1: ("c1_decoupled", 12), 2: ("c1_global_sensing", 12), 3: ("c2_decoupled_spin0", 8),
+    4: ("c2_global_sensing_paper_spin0", 8), 5: ("c2_global_sensing_shipped_spin0", 8),
+    6: ("c4_fitness_waist", 6), 7: ("c4_torque60", 6), 8: ("c4_mutate_crossover", 6), 9: ("c4_body_table1_8ul", 6),
+}
+#: The science hashes PROTOCOL.md wrote down before the runs: a committed arm must still be that arm.
+HASHES = {1: "59969303dede2f44", 2: "fcb1d791df0d8018", 3: "64f048506ae61942", 4: "5d1a55fb27dcb445",
+          5: "12c2e4c0f8a185c3", 6: "880f59b275cc887e", 7: "28252d6c00c28787", 8: "05db4bb5af66daa5", 9: "c72a6d03e7143376"}
+PAPER = {1: (5, 6), 2: (6, 6)}
+PAPER_RADII = {1: (0.056, 0.097, 0.062), 2: (0.057, 0.1, 0.13)}
+LEG_LENGTH = 3.2
+
+
+def control_row(path: Path) -> dict[str, object]:
+    """Re-run A alone (claim 3's control: arm 1 at generation 150)."""
+    champ = read_champion(path, with_trajectory=False)
+    spec = spec_from_text(champ.spec_text, source=str(path))
+    r = episode.evaluate(spec, champ.genome, record=True, steps=STEPS_A)
+    return {"champion": str(path), "replicate": champ.replicate, "fitness": champ.fitness,
+            "walker_5000": check(r.trajectory, r.stop_name, STEPS_A)[0], "stop_5000": r.stop_name}
+
+
+def _write(path: Path, rows: list[dict]) -> None:
+    if rows:
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+
+
+def _read(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        for k, v in r.items():
+            r[k] = {"True": True, "False": False}.get(v, v)
+            if isinstance(r[k], str):
+                try:
+                    r[k] = float(v)
+                except ValueError:
+                    pass
+    return rows
+
+
+def ci(x: int, n: int) -> str:
+    if n == 0:
+        return "n/a"
+    c = binomtest(x, n).proportion_ci(method="exact")
+    return f"{c.low:.2f}-{c.high:.2f}"
+
+
+def count(x: int, n: int) -> str:
+    return f"**{x} of {n}** ({ci(x, n)})"
+
+
+def mw(a: list[float], b: list[float], alternative: str = "two-sided") -> str:
+    """Mann-Whitney U of a against b, with the rank-biserial r (positive: a larger) and the Hodges-Lehmann shift a - b."""
+    a, b = [v for v in a if math.isfinite(v)], [v for v in b if math.isfinite(v)]
+    if not a or not b:
+        return "n/a (an empty group)"
+    res = mannwhitneyu(a, b, alternative=alternative)
+    r = 2 * res.statistic / (len(a) * len(b)) - 1
+    hl = float(np.median(np.subtract.outer(a, b)))
+    return f"U = {res.statistic:.0f}, p = {res.pvalue:.3g} ({alternative}), r = {r:+.2f}, shift {hl:+.3f} (n = {len(a)}, {len(b)})"
+
+
+def med(values: list[float], fmt: str = ".3f") -> str:
+    v = [x for x in values if math.isfinite(x)]
+    return f"{np.median(v):{fmt}} ({min(v):{fmt}}-{max(v):{fmt}})" if v else "n/a"
+
+
+def holm(pvalues: list[float]) -> list[float]:
+    order = np.argsort(pvalues)
+    out, running = [0.0] * len(pvalues), 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (len(pvalues) - rank) * pvalues[i]))
+        out[i] = running
+    return out
+
+
+def classify_all(root: Path, workers: int) -> None:
+    jobs: list[tuple[Path, Path]] = []
+    for _, (name, _) in ARMS.items():
+        jobs += [(root / name, p) for p in sorted((root / name).glob("replicate-*/best.h5"))]
+    control = sorted((root / ARMS[1][0]).glob("replicate-*/generation-150.h5"))
+    with ProcessPoolExecutor(workers) as pool:
+        rows = list(pool.map(classify, [p for _, p in jobs]))
+        control_rows = list(pool.map(control_row, control))
+    for _, (name, _) in ARMS.items():
+        mine = [r for (d, _), r in zip(jobs, rows) if d.name == name]
+        _write(root / name / "classes.csv", mine)
+    _write(root / ARMS[1][0] / "control_generation150.csv", control_rows)
+
+
+def report(root: Path) -> str:
+    rows = {k: _read(root / name / "classes.csv") for k, (name, _) in ARMS.items()}
+    control = _read(root / ARMS[1][0] / "control_generation150.csv")
+    done = {k: len(rows[k]) == n for k, (_, n) in ARMS.items()}
+    walkers = {k: [r for r in rows[k] if r["walker_5000"]] for k in ARMS}
+    lines = ["# Confirmatory study: report", "",
+             "Made by `.venv/bin/python -m studies.confirmatory.report` from the committed champions under",
+             "`results/confirmatory/` by the rules of `PROTOCOL.md` (sections 4-6), whatever came out.",
+             "Intervals are exact 95 % (Clopper-Pearson). An arm marked *interim* has not all its planned",
+             "replicates yet and decides nothing.", ""]
+    lines += ["## The arms", "",
+              "| arm | spec | replicates done | walkers (5000 steps) | lasting (20000) | robust (18+ of 20 twins) "
+              "| gait-formers | twisted off |",
+              "|---|---|---|---|---|---|---|---|"]
+    for k, (name, n) in ARMS.items():
+        rs = rows[k]
+        x = len(walkers[k])
+        lines.append(f"| {k} | `{name}` | {len(rs)} of {n}{'' if done[k] else ' (interim)'} | {count(x, len(rs)) if rs else '-'} | "
+                     f"{sum(bool(r['walker_20000']) for r in rs)} | {sum(r['twins_walking'] >= 18 for r in rs)} | "
+                     f"{sum(bool(r['gait_former']) for r in rs)} | {sum(bool(r['twisted_off']) for r in rs)} |")
+    lines += ["", "## The claims", "", "| claim | the paper | this study | verdict |", "|---|---|---|---|"]
+    for k in (1, 2):
+        rs, x = rows[k], len(walkers[k])
+        pw, pn = PAPER[k]
+        if not rs:
+            lines.append(f"| 1: {'decoupled' if k == 1 else 'global sensing'} walks | {pw} of {pn} | not run yet | - |")
+            continue
+        p = fisher_exact([[x, len(rs) - x], [pw, pn - pw]])[1]
+        c = binomtest(x, len(rs)).proportion_ci(method="exact")
+        inside = c.low <= pw / pn <= c.high
+        verdict = ("interim" if not done[k] else "reproduces" if x >= 7 else "partly reproduces" if x >= 1 else "contradicts")
+        lines.append(f"| 1: {'decoupled' if k == 1 else 'global sensing'} walks | {pw} of {pn} | {count(x, len(rs))}; "
+                     f"Fisher p = {p:.2f} against the paper; the paper's rate {'inside' if inside else 'outside'} the interval | {verdict} |")
+    f3 = [r for r in rows[3] if r["gait_former"]]
+    f4 = [r for r in rows[4] if r["gait_former"]]
+    f5 = [r for r in rows[5] if r["gait_former"]]
+    if rows[3] and rows[4]:
+        h3 = [r["heading_error"] for r in f3]
+        h4 = [r["heading_error"] for r in f4]
+        veers = bool(f3) and (np.median(h3) >= 0.4 or any(r["twisted_off"] for r in f3))
+        if not (done[3] and done[4]):
+            verdict = "interim"
+        elif not veers:
+            verdict = "not testable in this world (manipulation check failed)"
+        elif len(f3) < 4 or len(f4) < 4:
+            verdict = "underpowered (fewer than 4 gait-formers in an arm)"
+        else:
+            p = mannwhitneyu(h4, h3, alternative="less").pvalue
+            fewer_twists = sum(r["twisted_off"] for r in f4) <= sum(r["twisted_off"] for r in f3)
+            if p < 0.05 and fewer_twists:
+                verdict = "reproduces"
+            elif np.median(h4) < np.median(h3):
+                verdict = "partly reproduces"
+            else:
+                verdict = "contradicts"
+        lines.append(f"| 2: global sensing straightens the gait (arms 4 vs 3, spinning friction 0) | decoupled: 2 of 5 walkers twist off, 3 veer; "
+                     f"global sensing: straight, none stopped | heading error H of gait-formers: arm 4 {med(h4)} against arm 3 {med(h3)}; "
+                     f"{mw(h4, h3, 'less')}; manipulation check {'passed' if veers else 'failed'} | {verdict} |")
+    else:
+        lines.append("| 2: global sensing straightens the gait | veering against straight | arms 3 and 4 not run yet | - |")
+    lines.append(claim4_line(walkers, done))
+    lines += ["", "## Claim 2 in detail (the veering world)", ""]
+    if rows[3]:
+        for k, fs in ((3, f3), (4, f4), (5, f5)):
+            if rows[k]:
+                lines.append(f"- arm {k}: {len(fs)} gait-formers of {len(rows[k])}, {sum(r['twisted_off'] for r in fs)} twisted off; "
+                             f"H {med([r['heading_error'] for r in fs])} rad, drift {med([r['drift'] for r in fs])} ul/ul")
+        if rows[5] and f3:
+            lines.append(f"- arm 5 against arm 3 (secondary): {mw([r['heading_error'] for r in f5], [r['heading_error'] for r in f3], 'less')}")
+    lines += ["", "## Claim 3: each choice reversed (decoupled, 150 generations)", "",
+              "| arm | reversal | walkers | against arm 1 at generation 150 | Fisher p (Holm) |", "|---|---|---|---|---|"]
+    cx = sum(bool(r["walker_5000"]) for r in control)
+    tests = [(k, len(walkers[k]), len(rows[k])) for k in (6, 7, 8, 9) if rows[k]]
+    raw = [fisher_exact([[x, n - x], [cx, len(control) - cx]])[1] for _, x, n in tests] if control else []
+    for (k, x, n), p in zip(tests, holm(raw) if raw else [math.nan] * len(tests)):
+        diff = x / n - (cx / len(control) if control else math.nan)
+        lines.append(f"| {k} | `{ARMS[k][0]}`{'' if done[k] else ' (interim)'} | {count(x, n)} | "
+                     f"{cx} of {len(control)}; difference {diff:+.2f} | {p:.3f} |")
+    lines += ["", "## Claims 4 and 5 per arm (walkers of re-run A)", "",
+              "| arm | twins walking (of 20) | noise 1e-3 (of 3) | noise 1e-2 (of 3) | divergence (e-folds/s) "
+              "| left - right stance (s) | motor purity | step length (ul) | radii lower / upper / waist (ul) |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for k in ARMS:
+        ws = walkers[k]
+        if ws:
+            lines.append(f"| {k} | {med([r['twins_walking'] for r in ws], '.0f')} | {med([r['noise_1e-3_walking'] for r in ws], '.0f')} | "
+                         f"{med([r['noise_1e-2_walking'] for r in ws], '.0f')} | {med([r['divergence_per_s'] for r in ws], '.2f')} | "
+                         f"{med([r['left_minus_right_stance_s'] for r in ws])} | {med([r['motor_purity'] for r in ws])} | "
+                         f"{med([r['step_length_ul'] for r in ws])} | {med([r['lower_leg_radius'] for r in ws])} / "
+                         f"{med([r['upper_leg_radius'] for r in ws])} / {med([r['waist_radius'] for r in ws])} |")
+    lines += claim5_lines(walkers, done)
+    return "\n".join(lines) + "\n"
+
+
+def noisy_walks(row: dict) -> float:
+    """Noisy re-runs that walk, of the six at 1e-3 and 1e-2."""
+    return row["noise_1e-3_walking"] + row["noise_1e-2_walking"]
+
+
+def claim4_line(walkers: dict, done: dict) -> str:
+    ws = walkers[1] + walkers[2]
+    if not ws:
+        return "| 4: the walkers are on a stable limit cycle | \"a stable limit cycle\" | no walkers yet | - |"
+    all3 = sum(r["noise_1e-3_walking"] == 3 for r in ws)
+    any1 = sum(r["noise_1e-3_walking"] >= 1 for r in ws)
+    rate = float(np.median([r["divergence_per_s"] for r in ws if math.isfinite(r["divergence_per_s"])] or [math.nan]))
+    verdict = ("interim" if not (done[1] and done[2]) else "reproduces" if all3 > len(ws) / 2
+               else "partly reproduces" if any1 > len(ws) / 2 else "contradicts")
+    chaos = "; chaotic (median rate above 0.5), not a stable limit cycle" if rate > 0.5 else ""
+    return (f"| 4: the walkers are on a stable limit cycle | \"a stable limit cycle\" | {all3} of {len(ws)} walkers walk in 3 of 3 "
+            f"noisy re-runs at 1e-3, {any1} in at least 1; median divergence {rate:.2f} e-folds/s{chaos} | {verdict} |")
+
+
+def claim5_lines(walkers: dict, done: dict) -> list[str]:
+    out = ["", "## Claim 5: the paper's other observations", ""]
+    for k, label in ((1, "decoupled"), (2, "global sensing")):
+        ws = walkers[k]
+        if not ws:
+            continue
+        d = [r["left_minus_right_stance_s"] for r in ws if math.isfinite(r["left_minus_right_stance_s"]) and r["left_minus_right_stance_s"] != 0]
+        left = sum(v > 0 for v in d)
+        p = binomtest(left, len(d)).pvalue if d else math.nan
+        steps = [r["step_length_ul"] for r in ws]
+        best = max(ws, key=lambda r: r["distance_5000"])
+        paper = PAPER_RADII[k]
+        radii = [[r[f] for r in ws] for f in ("lower_leg_radius", "upper_leg_radius", "waist_radius")]
+        inside = ["inside" if min(v) <= p_ <= max(v) else "outside" for v, p_ in zip(radii, paper)]
+        tag = "" if done[k] else " (interim)"
+        out.append(f"- {label}{tag}: left stance longer in {left} of {len(d)} walkers (sign test p = {p:.3g}: "
+                   f"{'reproduces' if p < 0.05 and left > len(d) / 2 else 'not a property of the walkers'}); "
+                   f"median step length {np.median(steps):.3f} ul = {np.median(steps) / LEG_LENGTH:.2f} of the leg "
+                   f"({'very small: reproduces' if np.median(steps) < LEG_LENGTH / 4 else 'not very small'}); "
+                   f"best walker's radii {best['lower_leg_radius']:.3f} / {best['upper_leg_radius']:.3f} / {best['waist_radius']:.3f} ul "
+                   f"against the paper's {paper[0]} / {paper[1]} / {paper[2]} (the paper's value {', '.join(inside)} the walkers' ranges)")
+    if walkers[1] and walkers[2]:
+        out.append(f"- rounder motor outputs, arm 2 above arm 1 (one-sided): "
+                   f"{mw([r['motor_purity'] for r in walkers[2]], [r['motor_purity'] for r in walkers[1]], 'greater')}")
+        out.append(f"- stability, arm 2 against arm 1 on noisy re-runs walking (1e-3 and 1e-2, of 6): "
+                   f"{mw([noisy_walks(r) for r in walkers[2]], [noisy_walks(r) for r in walkers[1]])}")
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("root", nargs="?", type=Path, default=Path("results/confirmatory"))
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--from-csv", action="store_true", help="write REPORT.md from the classes.csv files already made")
+    args = ap.parse_args()
+    for k, (name, _) in ARMS.items():  # every committed arm must still be the arm the protocol names
+        if (args.root / name / "spec.yaml").is_file():
+            found = load_spec(args.root / name / "spec.yaml").science_hash()
+            if found != HASHES[k]:
+                raise SystemExit(f"{args.root / name / 'spec.yaml'}: science hash {found}, the protocol's arm {k} is {HASHES[k]}")
+    if not args.from_csv:
+        classify_all(args.root, args.workers)
+    (args.root / "REPORT.md").write_text(report(args.root))
+    print(f"wrote {args.root / 'REPORT.md'}")
+
+
+if __name__ == "__main__":
+    main()

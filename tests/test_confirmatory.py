@@ -1,0 +1,111 @@
+"""The confirmatory study's machinery: the arms are the protocol's, harvest copies what a run made, and the
+report applies the protocol's verdict rules (results/confirmatory/PROTOCOL.md)."""
+
+from __future__ import annotations
+
+import csv
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bipedga.spec import load_spec
+from bipedga.store import read_champion
+from studies.confirmatory import harvest, report
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def test_every_arm_spec_has_the_hash_and_seed_the_protocol_wrote_down():
+    protocol = (REPO / "results" / "confirmatory" / "PROTOCOL.md").read_text()
+    for k, (name, replicates) in report.ARMS.items():
+        spec = load_spec(REPO / "experiments" / "confirmatory" / f"{name}.yaml")
+        row = re.search(rf"^\| {k} \| `{name}` \|.*\| (\d+) \| (\d+) \| (\d+) \| `([0-9a-f]{{16}})` \|$", protocol, re.M)
+        assert row, name
+        seed, reps, gens, digest = row.groups()
+        assert spec.science_hash() == digest == report.HASHES[k]
+        assert (spec.run.seed, spec.run.replicates, spec.ga.generations) == (int(seed), int(reps), int(gens)) == (
+            2612210 + k, replicates, int(gens))
+
+
+def test_the_held_out_seeds_appear_in_no_other_spec_or_sweep():
+    seeds = {str(2612210 + k) for k in report.ARMS}
+    for path in (REPO / "experiments").rglob("*.yaml"):
+        if path.parent.name == "confirmatory":
+            continue
+        assert not seeds & set(re.findall(r"\d+", path.read_text())), path
+
+
+def _rows(path: Path, rows: list[dict]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
+def _row(walker: bool, heading: float = 0.2, former: bool | None = None, twisted: bool = False) -> dict:
+    return {"walker_5000": walker, "gait_former": walker if former is None else former, "heading_error": heading,
+            "drift": 0.05, "twisted_off": twisted, "walker_20000": walker, "twins_walking": 20 if walker else 0,
+            "noise_1e-3_walking": 3 if walker else 0, "noise_1e-2_walking": 1, "divergence_per_s": 1.3,
+            "left_minus_right_stance_s": 0.01, "motor_purity": 0.7, "step_length_ul": 0.45, "distance_5000": 28.0,
+            "lower_leg_radius": 0.09, "upper_leg_radius": 0.11, "waist_radius": 0.06}
+
+
+@pytest.mark.parametrize("walkers, verdict", [(7, "reproduces"), (6, "partly reproduces"), (0, "contradicts")])
+def test_claim_1_verdicts_follow_the_protocols_thresholds(tmp_path, walkers, verdict):
+    _rows(tmp_path / "c1_decoupled" / "classes.csv", [_row(i < walkers) for i in range(12)])
+    text = report.report(tmp_path)
+    line = next(x for x in text.splitlines() if x.startswith("| 1: decoupled walks"))
+    assert line.endswith(f"| {verdict} |"), line
+
+
+def test_an_unfinished_arm_is_interim_and_decides_nothing(tmp_path):
+    _rows(tmp_path / "c1_decoupled" / "classes.csv", [_row(True) for _ in range(5)])
+    line = next(x for x in report.report(tmp_path).splitlines() if x.startswith("| 1: decoupled walks"))
+    assert "5 of 5" in line and line.endswith("| interim |")
+
+
+def test_claim_2_needs_the_veering_world_and_then_the_straighter_arm(tmp_path):
+    def claim2() -> str:
+        return next(x for x in report.report(tmp_path).splitlines() if x.startswith("| 2:")).rsplit("|", 2)[1].strip()
+
+    # Decoupled veers (median H 0.6), the paper's global sensing walks straight (0.2): the paper's finding.
+    _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(True, 0.55 + 0.02 * i) for i in range(8)])
+    _rows(tmp_path / "c2_global_sensing_paper_spin0" / "classes.csv", [_row(True, 0.15 + 0.02 * i) for i in range(8)])
+    assert claim2() == "reproduces"
+    # The other way round: contradicted.
+    _rows(tmp_path / "c2_global_sensing_paper_spin0" / "classes.csv", [_row(True, 0.70 + 0.02 * i) for i in range(8)])
+    assert claim2() == "contradicts"
+    # A world in which decoupled does not veer cannot test it.
+    _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(True, 0.10 + 0.01 * i) for i in range(8)])
+    assert claim2().startswith("not testable")
+    # Too few gait-formers: underpowered, whatever the headings.
+    _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(i < 3, 0.6) for i in range(8)])
+    assert claim2().startswith("underpowered")
+
+
+def test_holm_keeps_order_and_never_lowers_a_p_value():
+    raw = [0.01, 0.04, 0.03, 0.2]
+    adjusted = report.holm(raw)
+    assert adjusted == pytest.approx([0.04, 0.09, 0.09, 0.2])
+    assert all(a >= r for a, r in zip(adjusted, raw))
+
+
+def test_harvest_copies_complete_replicates_without_their_trajectory(tmp_path, bipedga_exe):
+    run = tmp_path / "runs" / "smoke"
+    subprocess.run([str(bipedga_exe), "evolve", str(REPO / "experiments" / "smoke.yaml"), "--out", str(run),
+                    "--replicates", "2", "--workers", "0"], check=True, capture_output=True)
+    out = tmp_path / "results" / "smoke"
+    assert harvest.harvest_arm(run, out) == [0, 1]
+    for r in (0, 1):
+        kept = read_champion(out / f"replicate-0{r}" / "best.h5")
+        made = read_champion(run / f"replicate-0{r}" / "best.h5")
+        assert kept.trajectory is None and made.trajectory is not None
+        assert np.array_equal(kept.genome, made.genome) and kept.fitness == made.fitness
+        with open(out / f"replicate-0{r}" / "fitness.csv") as fh:
+            table = list(csv.DictReader(fh))
+        assert float(table[-1]["best"]) == made.fitness
+    assert load_spec(out / "spec.yaml") == load_spec(run / "spec.yaml")
