@@ -197,6 +197,9 @@ def sweep(
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT."),
     resume: bool = typer.Option(False, "--resume", help="Finish the missing work of the sweep in --out."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing sweep directory."),
+    todays_defaults: bool = typer.Option(False, "--todays-defaults",
+                                         help="Run the points as today's defaults resolve them, even where they differ "
+                                              "from the stored specs the sweep file names (specs:)."),
 ) -> None:
     """Evolve the spec at every point of a grid (same seeds everywhere), class each replicate's re-run champion,
     and write DIR/sweep.csv, sweep.md, sweep-replicates.csv and sweep.png."""
@@ -204,7 +207,12 @@ def sweep(
     from bipedga.executor import make_executor
 
     plan = sw.load_sweep(sweep_path, sets, dict(workers=workers, executor=executor or ("dask" if scheduler else None),
-                                                scheduler=scheduler))
+                                                scheduler=scheduler), todays_defaults=todays_defaults)
+    if plan.specs is None and not plan.pinned:  # what it runs moves with the defaults: say so, never silently
+        console.print(f"[yellow]note:[/] {sweep_path} pins nothing (no pinned: base, no specs: folder): it runs under "
+                      "today's defaults", highlight=False)
+    elif plan.specs is not None and todays_defaults:
+        console.print(f"[yellow]note:[/] --todays-defaults: the points are not checked against {plan.specs}", highlight=False)
     sw.check_out_dir(plan, out, overwrite=overwrite, resume=resume)
     run = plan.points[0].spec.run
     pool = make_executor(run)  # before the directory: a Dask scheduler that cannot be reached leaves none behind

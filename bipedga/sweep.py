@@ -46,7 +46,15 @@ from bipedga.evolve import (
 )
 from bipedga.executor import POLL_SECONDS, Executor, InlineExecutor
 from bipedga.limits import check_resources
-from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, spec_from_text, yaml_values
+from bipedga.spec import (
+    Spec,
+    load_spec,
+    parse_spec,
+    read_yaml_file,
+    spec_from_text,
+    with_legacy_fields,
+    yaml_values,
+)
 
 MAX_POINTS = 10_000  # a bigger grid is almost surely a typo (a list where a range was meant), not a screen
 MANIFEST = "sweep.json"
@@ -73,6 +81,8 @@ class SweepFile(BaseModel):
     points: list[dict[str, Any]] | None = Field(None, min_length=1, description="Instead of grid: the points themselves, each a mapping of dotted spec field -> value; a field a point leaves out keeps the base's value, and {} is the base itself (a control inside the sweep). For screening one setting at a time.")
     overrides: dict[str, Any] = Field(default_factory=dict, description="Nested spec fields set for every point (e.g. a screening budget).")
     rerun_steps: int = Field(5000, ge=1, description="Steps each replicate's champion is re-run before it is classed (the paper re-ran for 5000).")
+    pinned: bool = Field(False, description="The base (base: or spec:) is a resolved spec with every field written out, so no change of defaults can move it: a field it lacks (one added since) takes its legacy value (spec.LEGACY_VALUES), as a stored spec does, and one without a legacy value is refused.")
+    specs: str | None = Field(None, description="A folder, relative to the sweep file, with the resolved spec each point ran (POINT.yaml): the sweep refuses to run a point that resolves to anything else, naming the first setting that differs, unless it is run under today's defaults on purpose (--todays-defaults).")
 
     @model_validator(mode="after")
     def _one_start(self) -> SweepFile:
@@ -99,6 +109,8 @@ class Sweep:
     fields: list[str]
     points: list[Point]
     rerun_steps: int
+    pinned: bool = False  # its base is a resolved spec with every field written out
+    specs: Path | None = None  # the folder of the resolved specs its points must match (specs:)
 
     def manifest(self) -> dict[str, Any]:
         """What a resumed sweep must match: every point's values, name and science hash, and the re-run length."""
@@ -195,9 +207,11 @@ def _validation_message(exc: ValidationError) -> str:
     return f"{where}: {msg}{shown}"
 
 
-def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, Any] | None = None) -> Sweep:
+def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, Any] | None = None,
+               todays_defaults: bool = False) -> Sweep:
     """Read a sweep file, add or replace grid axes from `--set FIELD=V1,V2` options, apply `execution`
-    (run settings of where evaluations run) to every point, and validate every point's spec."""
+    (run settings of where evaluations run) to every point, and validate every point's spec; unless
+    `todays_defaults`, refuse a point that does not match its stored spec (the file's specs: folder)."""
     path = Path(path)
     data = read_yaml_file(path, "sweep")
     if not isinstance(data, dict):
@@ -220,9 +234,10 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
         base_path = path.parent / sweep.base
         if not base_path.is_file():
             raise BipedgaError(f"{base_path}: base spec file not found (base: in {path})")
-        base = load_spec(base_path).model_dump(mode="json")
+        start = pinned_spec(read_yaml_file(base_path, "spec"), str(base_path)) if sweep.pinned else load_spec(base_path)
     else:
-        base = parse_spec(copy.deepcopy(sweep.spec), source=f"{path}: spec").model_dump(mode="json")
+        start = (pinned_spec if sweep.pinned else parse_spec)(copy.deepcopy(sweep.spec), f"{path}: spec")
+    base = start.model_dump(mode="json")
     if not isinstance(sweep.overrides, dict):
         raise BipedgaError(f"{path}: overrides must be a mapping of spec sections")
     base = deep_update(base, copy.deepcopy(sweep.overrides))
@@ -230,8 +245,10 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
         base["run"].update({k: v for k, v in execution.items() if v is not None})
     base_spec = parse_spec(base, source=f"{path}: overrides")
 
+    stored = None if sweep.specs is None else path.parent / sweep.specs
     if sweep.points is not None:
-        return Sweep(path, *_listed_points(sweep.points, base, base_spec, str(path)), sweep.rerun_steps)
+        listed = Sweep(path, *_listed_points(sweep.points, base, base_spec, str(path)), sweep.rerun_steps, sweep.pinned, stored)
+        return listed if stored is None or todays_defaults else check_stored_specs(listed)
     fields = list(sweep.grid)
     for name in fields:
         _check_field(name, str(path))
@@ -260,7 +277,42 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
             raise BipedgaError(f"{path}: points {names[name]} and {label} would share the directory {name!r}")
         names[name] = label
         points.append(Point(values, name, spec))
-    return Sweep(path, fields, points, sweep.rerun_steps)
+    crossed = Sweep(path, fields, points, sweep.rerun_steps, sweep.pinned, stored)
+    return crossed if stored is None or todays_defaults else check_stored_specs(crossed)
+
+
+def pinned_spec(data: Any, source: str) -> Spec:
+    """A pinned sweep's base: a resolved spec whose every field is written out, or (a field added since it
+    was written) has a legacy value, so that nothing in it is left to today's defaults."""
+    data = with_legacy_fields(data)
+    if isinstance(data, dict):
+        missing = [name for name in Spec.model_fields if name not in data]
+        for name, info in Spec.model_fields.items():
+            if isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel) and isinstance(data.get(name), dict):
+                missing += [f"{name}.{key}" for key in info.annotation.model_fields if key not in data[name]]
+        if missing:
+            more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
+            raise BipedgaError(f"{source}: pinned: true, but {missing[0]}{more} is not written out and has no legacy "
+                               "value (spec.LEGACY_VALUES): a pinned base is a resolved spec (bipedga.spec.dump_spec)")
+    return parse_spec(data, source=source)
+
+
+def check_stored_specs(sweep: Sweep) -> Sweep:
+    """`sweep`, once every point resolves to the spec stored for it (sweep.specs / POINT.yaml, read as a
+    stored spec, its missing fields at their legacy values); else refuse, naming the first setting that differs."""
+    folder = Path(sweep.specs or ".")
+    if sweep.specs is None or not folder.is_dir():
+        raise BipedgaError(f"{folder}: no folder of stored specs (specs: in {sweep.source})")
+    why = "pass --todays-defaults to run it under today's code and defaults on purpose"
+    for p in sweep.points:
+        path = folder / f"{p.name}.yaml"
+        if not path.is_file():
+            raise BipedgaError(f"{sweep.source}: point {p.name} has no stored spec ({path} missing); {why}")
+        stored = parse_spec(with_legacy_fields(read_yaml_file(path, "spec")), source=str(path))
+        diff = spec_difference(stored, p.spec, ignore=EXECUTION_FIELDS | {"name"})
+        if diff is not None:
+            raise BipedgaError(f"{sweep.source}: point {p.name} no longer resolves to its stored spec {path} ({diff}); {why}")
+    return sweep
 
 
 def _point_spec(base: dict, base_name: str, written: dict[str, Any], label: str, source: str) -> Spec:
