@@ -1,0 +1,89 @@
+# results/screens/screen14: the sweep file as run (experiments/sweeps/screen14.yaml at commit 5bb50810c3, now
+# experiments/sweeps/screen14_mirrored_heading_by_position_scale.yaml), pinned: its base is written out in full under spec: (every field,
+# the run's overrides folded in), and each point must resolve to its stored spec in specs/, so no change
+# of defaults can change what it runs. Re-makes the folder's points bit for bit:
+#   bipedga sweep results/screens/screen14/sweep.yaml --out runs/sweeps/screen14
+#
+# The sweep file's own comment, as run:
+# Screen 14 (issue 13, results/README.md): global sensing with a signed, mirrored heading input.
+# The paper's WO is |yaw - initial yaw| in [0, 0.9], the same for both legs: it says how far the biped
+# veered, not to which side, and in screen 12 four of five stepping champions twisted off course.
+# network.heading_input 'mirrored' gives each leg's network the signed turn toward its own side.
+# Crossed with the position inputs as the paper has them (x 1, screen 9: 0 of 6 walkers) and
+# practically without them (x 0.001, screen 12: 1 of 6). Otherwise screen 9 (τ_max 60, seed 2003,
+# population 200, 6 replicates, 60 of the 300 generations).
+pinned: true
+specs: specs
+spec:
+  name: global_sensing
+  controller: global_sensing
+  body:
+    segment_length: 1.6
+    socket_radius: 0.2
+    socket_mass: 1.0
+    knee_height: 1.8
+    hip_separation: 1.6
+    foot_radius: 0.4
+    foot_length: 0.8
+    foot_mass: 1.0
+    radius_range: [0.04, 0.16]
+    mass_range: [0.1, 0.4]
+    hip_pitch_range: [-0.4487989505128276, 0.4487989505128276]
+    hip_roll_range: [-0.2617993877991494, 0.2617993877991494]
+    knee_range: [-1.5707963267948966, 0.0]
+    self_collision: true
+  actuator:
+    kp: 3.0
+    output_map: range
+    max_torque: 60.0
+  physics:
+    time_step: 0.008
+    gravity: 9.8
+    friction: 1.0
+    restitution: 0.0
+    spinning_friction: 0.0
+    linear_damping: 0.04
+    angular_damping: 0.04
+    solver_iterations: 50
+    solver_residual_threshold: 1.0e-07
+    merge_fixed_links: true
+    cone_friction: true
+    constraint_solver: si
+  episode:
+    steps: 2000
+    initial_command_steps: 10
+    max_yaw: 0.9
+    fall_height: null
+    airborne_check_from: 10
+    fitness: rearmost
+    touch_tolerance: 0.001
+    sensor_noise: 0.0
+    sensor_noise_seed: 0
+    sensor_noise_redraw: false
+  network:
+    weight_scale: 3.0
+    position_input_scale: 1.0
+    heading_input: magnitude
+  ga:
+    population: 200
+    generations: 60
+    keep_fraction: 0.5
+    crossover_fraction: 0.25
+    tournament_size: 3
+    mutations_per_genome: 7.0
+    mutate_crossover_children: false
+    decimals: 2
+  run:
+    seed: 2003
+    replicates: 6
+    workers: 2
+    executor: local
+    scheduler: null
+    chunk_size: 2
+    recycle_after: 5000
+  record:
+    champion_trajectories: changed
+grid:
+  network.heading_input: [mirrored]
+  network.position_input_scale: [1.0, 0.001]
+rerun_steps: 5000
