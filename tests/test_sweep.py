@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import h5py
@@ -19,7 +20,8 @@ import pytest
 from bipedga import analysis, store
 from bipedga.analysis import MIN_STEPPER_ALTERNATIONS
 from bipedga.episode import STOP_REASONS, TRAJECTORY_FIELDS
-from bipedga.spec import Spec
+from bipedga.errors import BipedgaError
+from bipedga.spec import LEGACY_VALUES, Spec, dump_spec, load_spec, read_yaml_file, spec_from_text
 from bipedga.sweep import first_walker_generation, load_sweep, point_name
 
 TIMEOUT = 120
@@ -86,7 +88,7 @@ def rows(path: Path) -> list[dict[str, str]]:
 
 def test_two_point_sweep_writes_run_dirs_tables_and_figure(tmp_path, repo, bipedga_exe):
     out = tmp_path / "sweep"
-    res = run_cli(bipedga_exe, "sweep", repo / "experiments/sweeps/tiny.yaml", "--out", out)
+    res = run_cli(bipedga_exe, "sweep", repo / "experiments/sweeps/tiny_max_torque.yaml", "--out", out)
     assert res.returncode == 0, res.stderr
     points = [out / "actuator.max_torque=30", out / "actuator.max_torque=45"]
     for p in points:  # ordinary run directories
@@ -294,11 +296,120 @@ def test_existing_directory_is_refused_and_left_alone(tmp_path, bipedga_exe):
 
 def test_every_shipped_sweep_validates(repo):
     files = sorted((repo / "experiments/sweeps").glob("*.yaml"))
-    assert {"example.yaml", "tiny.yaml"} <= {f.name for f in files}
+    assert {"example_max_torque.yaml", "tiny_max_torque.yaml"} <= {f.name for f in files}
     for f in files:
-        sweep = load_sweep(f)
+        sweep = load_sweep(f)  # a file with specs: is also checked, point by point, against the specs it ran
         # A one-point screen is compared with a control run outside it (results/README.md names it).
         assert sweep.points and len({p.spec.run.seed for p in sweep.points}) == 1, f.name
+        # Named for what they vary (issue 28): no bare screenN.yaml.
+        assert f.stem.count("_") >= 1, f.name
+    # A sweep file whose screen kept results says which resolved specs it must reproduce.
+    kept = {f.name for f in files if f.name.startswith("screen") and load_sweep(f).specs is not None}
+    assert len(kept) == 32, sorted(kept)
+    # Screens run by `bipedga evolve` keep their spec files beside the sweep files.
+    specs = sorted((repo / "experiments/sweeps/evolve").glob("*.yaml"))
+    assert len(specs) == 7
+    for f in specs:
+        assert load_spec(f).run.replicates >= 1
+
+
+def _stored_specs(folder: Path) -> dict[str, Spec]:
+    """A results folder's specs/POINT.yaml, each loadable with today's load_spec, as a stored spec reads it."""
+    out = {}
+    for path in sorted((folder / "specs").glob("*.yaml")):
+        as_file, as_stored = load_spec(path), spec_from_text(path.read_text(), source=str(path))
+        assert as_file == as_stored, path  # every field written out: no default and no legacy value fills it in
+        out[path.stem] = as_stored
+    return out
+
+
+def test_every_screen_results_folder_keeps_its_specs_and_re_makes_them(repo):
+    screens = repo / "results/screens"
+    folders = sorted(p for p in screens.iterdir() if p.is_dir())
+    assert len(folders) >= 36
+    for folder in folders:
+        specs = _stored_specs(folder)
+        assert specs, f"{folder.name}: no resolved specs (specs/POINT.yaml)"
+        readme = (folder / "README.md").read_text()
+        if folder.name == "screen1":  # two `bipedga evolve` runs, not a sweep
+            for name in specs:
+                assert f"bipedga evolve results/screens/screen1/specs/{name}.yaml" in readme
+            continue
+        assert f"bipedga sweep results/screens/{folder.name}/sweep.yaml --out runs/sweeps/{folder.name}" in readme
+        raw = read_yaml_file(folder / "sweep.yaml", "sweep")
+        assert raw["pinned"] is True and raw["specs"] == "specs" and "base" not in raw, folder.name
+        sweep = load_sweep(folder / "sweep.yaml")  # today's code, its stored specs checked
+        assert sorted(p.name for p in sweep.points) == sorted(specs), folder.name
+        for p in sweep.points:
+            assert p.spec.science_hash() == specs[p.name].science_hash(), (folder.name, p.name)
+            assert p.spec.run.replicates == specs[p.name].run.replicates and p.spec.name == specs[p.name].name
+        # The tables name the same points, with as many replicates as each spec asks for (screen 2a kept
+        # only its first four re-runs).
+        if (folder / "sweep-replicates.csv").is_file():
+            counts = Counter(r["point"] for r in rows(folder / "sweep-replicates.csv"))
+            assert counts == {n: s.run.replicates for n, s in specs.items()}, folder.name
+
+
+def test_a_champions_spec_is_its_folders_stored_spec(repo):
+    """Where champion files exist they are the ground truth: the stored specs agree with them."""
+    folder = repo / "results/screens/controls_w1"
+    specs = _stored_specs(folder)
+    for path in sorted(folder.glob("controller=*/replicate-0[05]/best.h5")):
+        stored = spec_from_text(store.read_champion(path, with_trajectory=False).spec_text, source=str(path))
+        assert stored.science_hash() == specs[path.parent.parent.name].science_hash(), path
+
+
+PINNED_TINY = """pinned: true
+specs: specs
+spec: {SPEC}
+grid:
+  actuator.max_torque: [30, 45]
+rerun_steps: 300
+"""
+
+
+def _pinned(tmp_path: Path, drop: tuple[str, str] | None = None) -> Path:
+    """A pinned two-point sweep whose specs/ holds what it resolves to today."""
+    data = Spec(name="pin", episode={"steps": 50}, ga={"population": 4, "generations": 1},
+                run={"replicates": 1, "workers": 0}).model_dump(mode="json")
+    if drop is not None:
+        del data[drop[0]][drop[1]]
+    tmp_path.mkdir(exist_ok=True)
+    path = tmp_path / "sweep.yaml"
+    path.write_text(PINNED_TINY.replace("{SPEC}", json.dumps(data)))
+    (tmp_path / "specs").mkdir(exist_ok=True)
+    for p in load_sweep(path, todays_defaults=True).points:
+        (tmp_path / "specs" / f"{p.name}.yaml").write_text(dump_spec(p.spec))
+    return path
+
+
+def test_a_pinned_base_takes_no_default(tmp_path):
+    assert [p.name for p in load_sweep(_pinned(tmp_path)).points] == ["actuator.max_torque=30", "actuator.max_torque=45"]
+    # A field added since the base was written takes its legacy value, as a stored spec's does...
+    field = next(iter(LEGACY_VALUES))
+    sweep = load_sweep(_pinned(tmp_path / "a", drop=field), todays_defaults=True)
+    assert getattr(getattr(sweep.points[0].spec, field[0]), field[1]) == LEGACY_VALUES[field]
+    # ...and one with no legacy value is refused, not left to today's default.
+    with pytest.raises(BipedgaError, match=r"pinned: true, but ga\.population .*no legacy value"):
+        load_sweep(_pinned(tmp_path / "b", drop=("ga", "population")))
+
+
+def test_a_point_that_no_longer_resolves_to_its_stored_spec_is_refused(tmp_path, bipedga_exe):
+    path = _pinned(tmp_path)
+    stored = tmp_path / "specs" / "actuator.max_torque=45.yaml"
+    stored.write_text(stored.read_text().replace("kp: 3.0", "kp: 2.0"))  # as if the spec it ran had another gain
+    with pytest.raises(BipedgaError, match=r"actuator\.max_torque=45 no longer resolves .*actuator\.kp was 2\.0, now 3\.0"):
+        load_sweep(path)
+    assert len(load_sweep(path, todays_defaults=True).points) == 2  # on purpose
+    out = tmp_path / "out"
+    line = one_error_line(run_cli(bipedga_exe, "sweep", path, "--out", out))
+    assert "actuator.kp was 2.0, now 3.0" in line and "--todays-defaults" in line and not out.exists()
+    # A point the stored sweep never ran has no stored spec: refused too.
+    with pytest.raises(BipedgaError, match="has no stored spec"):
+        load_sweep(path, ["episode.steps=40"])
+    stored.unlink()
+    with pytest.raises(BipedgaError, match="has no stored spec"):
+        load_sweep(path)
 
 
 def test_point_names_are_readable_and_safe():

@@ -1,6 +1,9 @@
 # One setting at a time around the base, with the base itself as the control inside the sweep (the
-# same seeds at every point): a screening budget, as example.yaml.
-#   bipedga sweep experiments/sweeps/example_points.yaml --out runs/sweeps/example_points
+# same seeds at every point): a screening budget, as example_max_torque.yaml.
+#   bipedga sweep experiments/sweeps/example_points_friction_time_step_hip_pitch.yaml --out runs/sweeps/example_points
+# What it depends on (issue 28): today's defaults, on purpose (the README's example: nothing stored was made by it,
+# so it pins nothing, and sweep says so when it runs). A sweep whose results are kept pins its settings:
+# see results/screens/*/sweep.yaml.
 base: ../decoupled.yaml
 points:
   - {}                                   # the base (DIR/base/)

@@ -8,10 +8,17 @@
 # step 2000), the same seed and budget without the noise.
 # The sweep re-runs champions with the spec's own noise (the world they were evolved in); the
 # notebook adds re-runs without it.
-#   bipedga sweep experiments/sweeps/screen17.yaml --out runs/sweeps/screen17
+#   bipedga sweep experiments/sweeps/screen17_sensor_noise_0.02.yaml --out runs/sweeps/screen17
 base: ../decoupled.yaml
 grid:
   episode.sensor_noise: [0.02]
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen17),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
 overrides:
   ga: {generations: 60}
+  actuator: {max_torque: 60.0}
+  network: {weight_scale: 3.0, position_input_scale: 1.0}
+specs: ../../results/screens/screen17/specs
 rerun_steps: 5000

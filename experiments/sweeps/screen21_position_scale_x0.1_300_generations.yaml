@@ -7,8 +7,16 @@
 # position of the evaluation's distance (about 10 ul) reads about 1, the range of every other sensor. 60-generation screens understate global sensing (its
 # one walker under the defaults came at generation 267), so this runs the paper's 300.
 # Control: results/global_sensing (x 1), the same seed.
-#   bipedga sweep experiments/sweeps/screen21.yaml --out runs/sweeps/screen21
+#   bipedga sweep experiments/sweeps/screen21_position_scale_x0.1_300_generations.yaml --out runs/sweeps/screen21
 base: ../global_sensing.yaml
 grid:
   network.position_input_scale: [0.1]
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen21),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
+overrides:
+  actuator: {max_torque: 60.0}
+  network: {weight_scale: 3.0}
+specs: ../../results/screens/screen21/specs
 rerun_steps: 5000

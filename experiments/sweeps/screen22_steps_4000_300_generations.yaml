@@ -7,8 +7,14 @@
 # cause. Global sensing with the paper's inputs (positions x 1), the paper's 300 generations.
 # Control: results/global_sensing (2000 steps), the same seed. Champions are re-run for 5000
 # steps, the issue's bar; walker_check.py --steps 8000 can ask whether they outlast their horizon.
-#   bipedga sweep experiments/sweeps/screen22.yaml --out runs/sweeps/screen22
+#   bipedga sweep experiments/sweeps/screen22_steps_4000_300_generations.yaml --out runs/sweeps/screen22
 base: ../global_sensing.yaml
 grid:
   episode.steps: [4000]
+# What it depends on (issue 28): no results folder keeps this screen's run; every setting of the
+# defaults it was written under (commit 72e8cd30f7) that is no longer the default is written out in
+# overrides, so that it still runs what it was written to run.
+overrides:
+  actuator: {max_torque: 60.0}
+  network: {weight_scale: 3.0, position_input_scale: 1.0}
 rerun_steps: 5000

@@ -8,11 +8,16 @@
 # the paper's 300 generations for both conditions. Controls (x 3, the same seed and budget):
 # screen 15b at generation 60 (decoupled, 3 of 6) and screen 16 (global sensing, 0 of 6).
 # Seed 2003, population 200, 6 replicates, 60 generations.
-#   bipedga sweep experiments/sweeps/screen23.yaml --out runs/sweeps/screen23
+#   bipedga sweep experiments/sweeps/screen23_weight_scale_x2_x4_by_controller.yaml --out runs/sweeps/screen23
 base: ../decoupled.yaml
 grid:
   controller: [decoupled, global_sensing]
   network.weight_scale: [2.0, 4.0]
+# What it depends on (issue 28): no results folder keeps this screen's run; every setting of the
+# defaults it was written under (commit d306de5fc6) that is no longer the default is written out in
+# overrides, so that it still runs what it was written to run.
 overrides:
   ga: {generations: 60}
+  actuator: {max_torque: 60.0}
+  network: {position_input_scale: 1.0}
 rerun_steps: 5000

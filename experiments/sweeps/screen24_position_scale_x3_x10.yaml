@@ -10,10 +10,17 @@
 # stays informative. A first round at the screening budget. Controls: screen 16 (x 1, 0 of 6 at
 # 60 generations) and screen 15b at generation 60 (decoupled, 3 of 6).
 # Seed 2003, population 200, 6 replicates, 60 generations.
-#   bipedga sweep experiments/sweeps/screen24.yaml --out runs/sweeps/screen24
+#   bipedga sweep experiments/sweeps/screen24_position_scale_x3_x10.yaml --out runs/sweeps/screen24
 base: ../global_sensing.yaml
 grid:
   network.position_input_scale: [3.0, 10.0]
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen24),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
 overrides:
   ga: {generations: 60}
+  actuator: {max_torque: 60.0}
+  network: {weight_scale: 3.0}
+specs: ../../results/screens/screen24/specs
 rerun_steps: 5000

@@ -8,11 +8,17 @@
 # "relatively low". Both conditions, a first round at the screening budget. Controls (x 60, the
 # same seed and budget): screen 15b at generation 60 (decoupled, 3 of 6) and screen 16 (global
 # sensing, 0 of 6). Seed 2003, population 200, 6 replicates, 60 generations.
-#   bipedga sweep experiments/sweeps/screen25.yaml --out runs/sweeps/screen25
+#   bipedga sweep experiments/sweeps/screen25_max_torque_75_90_by_controller.yaml --out runs/sweeps/screen25
 base: ../decoupled.yaml
 grid:
   controller: [decoupled, global_sensing]
   actuator.max_torque: [75.0, 90.0]
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen25),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
 overrides:
   ga: {generations: 60}
+  network: {weight_scale: 3.0, position_input_scale: 1.0}
+specs: ../../results/screens/screen25/specs
 rerun_steps: 5000

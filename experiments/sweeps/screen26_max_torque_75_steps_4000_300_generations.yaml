@@ -6,9 +6,14 @@
 # named departure from the paper's 2000 steps, never a default. Screen 22 asks the same at the
 # default ceiling of 60, where half of the failures still come inside the evaluation.
 # Control: screen 25's global-sensing point at 75, extended to 300 generations (the same seed).
-#   bipedga sweep experiments/sweeps/screen26.yaml --out runs/sweeps/screen26
+#   bipedga sweep experiments/sweeps/screen26_max_torque_75_steps_4000_300_generations.yaml --out runs/sweeps/screen26
 base: ../global_sensing.yaml
 grid:
   actuator.max_torque: [75.0]
   episode.steps: [4000]
+# What it depends on (issue 28): no results folder keeps this screen's run; every setting of the
+# defaults it was written under (commit 86e1eee8a3) that is no longer the default is written out in
+# overrides, so that it still runs what it was written to run.
+overrides:
+  network: {weight_scale: 3.0, position_input_scale: 1.0}
 rerun_steps: 5000

@@ -5,11 +5,17 @@
 # control of screen 25 (global sensing, torque 75, the same seed and budget: 1 of 6 walkers).
 # Seed 2003, population 200, 6 replicates, 60 generations.
 # This one: ground friction 5, near the lab's later no-slip contact (default 1, 'high').
-#   bipedga sweep experiments/sweeps/screen27.yaml --out runs/sweeps/screen27
+#   bipedga sweep experiments/sweeps/screen27_friction_5.yaml --out runs/sweeps/screen27
 base: ../global_sensing.yaml
 grid:
   physics.friction: [5.0]
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen27),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
 overrides:
   actuator: {max_torque: 75.0}
   ga: {generations: 60}
+  network: {weight_scale: 3.0, position_input_scale: 1.0}
+specs: ../../results/screens/screen27/specs
 rerun_steps: 5000

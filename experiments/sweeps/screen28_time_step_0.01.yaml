@@ -5,11 +5,17 @@
 # control of screen 25 (global sensing, torque 75, the same seed and budget: 1 of 6 walkers).
 # Seed 2003, population 200, 6 replicates, 60 generations.
 # This one: time step 0.01 s, the paper's alternative reading (default 0.008 [L]).
-#   bipedga sweep experiments/sweeps/screen28.yaml --out runs/sweeps/screen28
+#   bipedga sweep experiments/sweeps/screen28_time_step_0.01.yaml --out runs/sweeps/screen28
 base: ../global_sensing.yaml
 grid:
   physics.time_step: [0.01]
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen28),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
 overrides:
   actuator: {max_torque: 75.0}
   ga: {generations: 60}
+  network: {weight_scale: 3.0, position_input_scale: 1.0}
+specs: ../../results/screens/screen28/specs
 rerun_steps: 5000

@@ -5,11 +5,17 @@
 # control of screen 25 (global sensing, torque 75, the same seed and budget: 1 of 6 walkers).
 # Seed 2003, population 200, 6 replicates, 60 generations.
 # This one: hip pitch range +-pi/9, the glyphs' alternative (default +-pi/7): smaller steps, as the paper's.
-#   bipedga sweep experiments/sweeps/screen29.yaml --out runs/sweeps/screen29
+#   bipedga sweep experiments/sweeps/screen29_hip_pitch_range_pi_9.yaml --out runs/sweeps/screen29
 base: ../global_sensing.yaml
 grid:
   body.hip_pitch_range: [[-0.349066, 0.349066]]
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen29),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
 overrides:
   actuator: {max_torque: 75.0}
   ga: {generations: 60}
+  network: {weight_scale: 3.0, position_input_scale: 1.0}
+specs: ../../results/screens/screen29/specs
 rerun_steps: 5000

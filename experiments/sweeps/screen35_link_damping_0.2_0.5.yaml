@@ -9,13 +9,18 @@
 # steps in 1 of 6. Control: screen 32's x 0.001 point (the same seed and budget).
 # Seed 2003, population 200, 6 replicates, 60 generations; champions re-run for 5000 steps here,
 # and for 20000 by studies/walker_check.py --steps 20000.
-#   bipedga sweep experiments/sweeps/screen35.yaml --out runs/sweeps/screen35
+#   bipedga sweep experiments/sweeps/screen35_link_damping_0.2_0.5.yaml --out runs/sweeps/screen35
 base: ../global_sensing.yaml
 points:
   - {physics.linear_damping: 0.2, physics.angular_damping: 0.2}
   - {physics.linear_damping: 0.5, physics.angular_damping: 0.5}
+# What it depends on (issue 28): every setting it ran under that is no longer the default is written
+# out in overrides, and specs: holds the resolved spec of every point it ran (results/screens/screen35),
+# so the sweep refuses, naming the setting, if a later change of defaults would run anything else
+# (--todays-defaults runs today's resolution on purpose).
 overrides:
   actuator: {max_torque: 75.0}
-  network: {position_input_scale: 0.001}
+  network: {position_input_scale: 0.001, weight_scale: 3.0}
   ga: {generations: 60}
+specs: ../../results/screens/screen35/specs
 rerun_steps: 5000

@@ -9,11 +9,14 @@
 # Control: results/README.md section 19 (decoupled, torque 75, damping 0.04): 3 of 6 at 300.
 # Seed 2003, population 200, 6 replicates, 300 generations; champions re-run for 5000 steps
 # here, classed by generation with studies/champions_by_generation.py (--steps 5000 and 20000).
-#   bipedga sweep experiments/sweeps/screen36.yaml --out runs/sweeps/screen36
+#   bipedga sweep experiments/sweeps/screen36_decoupled_link_damping_0.2_300_generations.yaml --out runs/sweeps/screen36
 base: ../decoupled.yaml
 points:
   - {physics.linear_damping: 0.2, physics.angular_damping: 0.2}
+# What it depends on (issue 28): no results folder keeps this screen's run; every setting of the
+# defaults it was written under (commit a1ce11b5a3) that is no longer the default is written out in
+# overrides, so that it still runs what it was written to run.
 overrides:
   actuator: {max_torque: 75.0}
-  network: {position_input_scale: 0.001}
+  network: {position_input_scale: 0.001, weight_scale: 3.0}
 rerun_steps: 5000

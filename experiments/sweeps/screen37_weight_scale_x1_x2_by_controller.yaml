@@ -11,12 +11,15 @@
 # champions, studies/champions_by_generation.py).
 # Seed 2003, population 200, 6 replicates, 60 generations; champions re-run for 5000 steps here,
 # and for 20000 by studies/walker_check.py --steps 20000.
-#   bipedga sweep experiments/sweeps/screen37.yaml --out runs/sweeps/screen37
+#   bipedga sweep experiments/sweeps/screen37_weight_scale_x1_x2_by_controller.yaml --out runs/sweeps/screen37
 base: ../global_sensing.yaml
 points:
   - {network.weight_scale: 1.0}
   - {network.weight_scale: 2.0}
   - {controller: decoupled, network.weight_scale: 1.0}
+# What it depends on (issue 28): no results folder keeps this screen's run; every setting of the
+# defaults it was written under (commit 8b69e7a408) that is no longer the default is written out in
+# overrides, so that it still runs what it was written to run.
 overrides:
   actuator: {max_torque: 75.0}
   network: {position_input_scale: 0.001}

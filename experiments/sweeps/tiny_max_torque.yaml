@@ -1,4 +1,7 @@
 # The sweep the tests run: two torque ceilings, one replicate each, seconds in all.
+# What it depends on (issue 28): today's defaults, on purpose (the tests' fixture: nothing stored was made by it,
+# so it pins nothing, and sweep says so when it runs). A sweep whose results are kept pins its settings:
+# see results/screens/*/sweep.yaml.
 spec:
   name: tiny-sweep
   controller: decoupled
