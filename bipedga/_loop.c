@@ -13,7 +13,7 @@
  *   (VELOCITY_CONTROL: desired velocity, kd 1.0, maximum force), applyExternalForce, stepSimulation,
  *   getJointStates / getBasePositionAndOrientation / getLinkStates (b3RequestActualStateCommandInit,
  *   no flags, which only copies state out) and getContactPoints(bodyA, bodyB).
- * - The network: controller.ordered_dot's sums in its order, and the C library's scalar tanh,
+ * - The network: reference.ordered_dot's sums in its order, and the C library's scalar tanh,
  *   which Network.step calls through math.tanh (no BLAS, no numpy SIMD tanh: both differ in
  *   the last bit between CPUs, so results would depend on the machine).
  * - Scalar arithmetic: one IEEE double operation per Python operation, left to right; built
@@ -244,7 +244,7 @@ static double yaw_of(const double q[4])
     return atan2(2.0 * (w * z - x * y), 1.0 - 2.0 * (x * x + z * z));
 }
 
-/* C = A @ B for C-contiguous (m, k) and (k, p), summed over k in order (controller.ordered_dot):
+/* C = A @ B for C-contiguous (m, k) and (k, p), summed over k in order (reference.ordered_dot):
  * one rounding per multiply and per add, so every IEEE machine gives the same bits. */
 static void matmul(const double *a, const double *b, double *c, int m, int k, int p)
 {
@@ -257,7 +257,7 @@ static void matmul(const double *a, const double *b, double *c, int m, int k, in
         }
 }
 
-/* The C library's scalar tanh, as controller._tanh_into calls it through Python's math.tanh. */
+/* The C library's scalar tanh, as reference._tanh_into calls it through Python's math.tanh. */
 static void vtanh(const double *in, double *out, int n)
 {
     for (int i = 0; i < n; i++)

@@ -20,7 +20,6 @@ Genome layout (length L = weights + 3 + 6):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -132,48 +131,9 @@ def split_genome(genome: np.ndarray, controller: Controller | str) -> GenomePart
     return GenomeParts(g[:w], g[w : w + N_MORPHOLOGY], g[w + N_MORPHOLOGY :])
 
 
-class InputBuffer:
-    """Fills the (n_nets, n_inputs) input matrix from the scaled sensors, reusing one array.
-
-    Per leg the inputs are [hip roll, hip pitch, knee, touch] of the network's own leg, then,
-    by architecture: global_sensing adds [WO, WP, FP (own foot)]; both_sides adds the other
-    leg's four; monolithic has one network fed [6 joint angles in JOINT_NAMES order, left touch, right touch].
-    """
-
-    def __init__(self, a: Architecture, out: np.ndarray | None = None) -> None:
-        self.controller = a.controller
-        self.x = np.zeros((a.n_nets, a.n_inputs)) if out is None else out  # e.g. Network.inputs
-
-    def fill(self, angles: np.ndarray, touch: np.ndarray, wo: float = 0.0, wp: float = 0.0,
-             fp: np.ndarray | None = None) -> np.ndarray:
-        """angles: 6 scaled joint angles in JOINT_NAMES order; touch: (left, right) in {-1, +1};
-        wo: waist yaw deviation, one value or (left, right); wp: waist forward position;
-        fp: (left, right) forward foot positions."""
-        x, c = self.x, self.controller
-        if c is Controller.monolithic:
-            x[0, :6] = angles
-            x[0, 6:] = touch
-            return x
-        x[:, :3] = angles.reshape(2, 3)
-        x[:, 3] = touch
-        if c is Controller.global_sensing:
-            x[:, 4] = wo
-            x[:, 5] = wp
-            x[:, 6] = (0.0, 0.0) if fp is None else fp
-        elif c is Controller.both_sides:
-            x[0, 4:] = x[1, :4]
-            x[1, 4:] = x[0, :4]
-        return x
-
-
-def network_inputs(a: Architecture, angles: np.ndarray, touch: np.ndarray,
-                   wo: float = 0.0, wp: float = 0.0, fp: np.ndarray | None = None) -> np.ndarray:
-    """The (n_nets, n_inputs) input matrix from scaled sensors (a fresh array; see InputBuffer)."""
-    return InputBuffer(a).fill(np.asarray(angles, dtype=float), np.asarray(touch, dtype=float), wo, wp, fp).copy()
-
-
 class Network:
-    """The controller's networks with their recurrent state; `step` maps inputs to 6 motor outputs in [-1, 1]."""
+    """The controller's weights, packed as the compiled loop steps them (bipedga/_loop.c; its Python mirror is
+    bipedga.reference.SteppingNetwork)."""
 
     def __init__(self, a: Architecture, weights: np.ndarray) -> None:
         if weights.shape != (a.n_weights,):
@@ -200,60 +160,6 @@ class Network:
         self.w_hidden = np.ascontiguousarray(np.concatenate(blocks, axis=1).T) * 0.5
         self.w_output = np.ascontiguousarray(w_out.T) * 0.5
         self.arch = a
-        self._z = np.zeros((a.n_nets, n + 1 + h * (2 if a.cross else 1)))
-        self._z[:, n] = 1.0
-        self._zh = np.zeros((a.n_nets, h + 1))
-        self._zh[:, h] = 1.0  # the hidden layer's bias neuron
-        self._a = np.zeros((a.n_nets, h))  # hidden activations
-        self._n = n
-        #: The input slots of the packed vector: an InputBuffer filling this view saves a copy per step.
-        self.inputs = self._z[:, :n]
-
-    @property
-    def hidden(self) -> np.ndarray:
-        """(n_nets, n_hidden) hidden outputs of the last step."""
-        return self._zh[:, :-1]
-
-    def reset(self) -> None:
-        self._zh[:, :-1] = 0.0
-
-    def step(self, x: np.ndarray) -> np.ndarray:
-        """One synchronous update from the (n_nets, n_inputs) inputs; returns 6 outputs in JOINT_NAMES order."""
-        n, h = self._n, self.arch.n_hidden
-        z = self._z
-        if x is not self.inputs:
-            z[:, :n] = x
-        z[:, n + 1 : n + 1 + h] = self._zh[:, :-1]
-        if self.arch.cross:
-            z[:, n + 1 + h :] = self._zh[::-1, :-1]
-        a = self._a
-        ordered_dot(z, self.w_hidden, a)
-        _tanh_into(a, self._zh[:, :-1])
-        out = np.empty((self.arch.n_nets, self.w_output.shape[1]))
-        ordered_dot(self._zh, self.w_output, out)
-        _tanh_into(out, out)
-        return out.reshape(-1)
-
-
-def ordered_dot(z: np.ndarray, w: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """out = z @ w, summed over k = 0, 1, ... in that order with one rounding per multiply and add.
-
-    Why not np.matmul: BLAS picks a kernel for the CPU it runs on, and kernels sum in orders
-    of their own (with fused multiply-adds on some), so the same genome gave other bits on
-    another machine (the monolithic champions of results/previous_defaults, measured). Every
-    operation here is correctly rounded, so the result is the same on every IEEE machine, and
-    the compiled loop (bipedga/_loop.c) does exactly these operations.
-    """
-    np.multiply(z[:, :1], w[0], out=out)
-    for k in range(1, w.shape[0]):
-        out += z[:, k : k + 1] * w[k]
-    return out
-
-
-def _tanh_into(a: np.ndarray, out: np.ndarray) -> None:
-    """out = tanh(a) by the C library's scalar tanh, as the compiled loop computes it (numpy's
-    vectorised tanh differs in the last bit between CPU generations)."""
-    out[...] = np.reshape([math.tanh(v) for v in a.ravel().tolist()], out.shape)
 
 
 def to_range(values: np.ndarray, ranges: np.ndarray) -> np.ndarray:

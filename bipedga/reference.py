@@ -1,10 +1,13 @@
-"""The reference step loop: episode.evaluate's loop as it was written in Python before issue 14.
+"""The reference step loop: episode.evaluate's loop in Python, with the network stepping and input filling it needs.
 
-bipedga runs every episode through its compiled loop (bipedga/_loop.c). This is the same loop
-in Python, operation for operation, kept here only as the oracle tests/test_loop.py compares the
-compiled one against bit for bit (every trajectory field, disturbances included); a physics or
-sensing change made in _loop.c must be made here too, and the comparison says whether the two
-still agree. benchmarks/throughput.py times it as `python_loop`.
+bipedga runs every episode through its compiled loop (bipedga/_loop.c); the product never calls
+this module. It is the same loop in Python, operation for operation (InputBuffer fills the
+inputs, SteppingNetwork steps the networks with ordered_dot's sums and the C library's tanh),
+kept as the oracle tests/test_loop.py compares the compiled loop against bit for bit (every
+trajectory field, disturbances included). A physics or sensing change made in _loop.c must be
+made here too, and the comparison says whether the two still agree. Studies that feed a network
+other inputs (studies/position_clock_shift.py) run it; benchmarks/throughput.py times it as
+`python_loop`.
 """
 
 from __future__ import annotations
@@ -18,6 +21,109 @@ from bipedga.body import build_urdf, joint_ranges, morphology_from_genes
 from bipedga.episode import AIRBORNE, COMPLETED, FALL, TRAJECTORY_FIELDS, TWIST, UNSTABLE, Disturbance, EpisodeResult, _fitness, fall_height, yaw_of
 from bipedga.sim import World
 from bipedga.spec import Spec
+
+
+class InputBuffer:
+    """Fills the (n_nets, n_inputs) input matrix from the scaled sensors, reusing one array.
+
+    Per leg the inputs are [hip roll, hip pitch, knee, touch] of the network's own leg, then,
+    by architecture: global_sensing adds [WO, WP, FP (own foot)]; both_sides adds the other
+    leg's four; monolithic has one network fed [6 joint angles in JOINT_NAMES order, left touch, right touch].
+    """
+
+    def __init__(self, a: ctl.Architecture, out: np.ndarray | None = None) -> None:
+        self.controller = a.controller
+        self.x = np.zeros((a.n_nets, a.n_inputs)) if out is None else out  # e.g. Network.inputs
+
+    def fill(self, angles: np.ndarray, touch: np.ndarray, wo: float = 0.0, wp: float = 0.0,
+             fp: np.ndarray | None = None) -> np.ndarray:
+        """angles: 6 scaled joint angles in JOINT_NAMES order; touch: (left, right) in {-1, +1};
+        wo: waist yaw deviation, one value or (left, right); wp: waist forward position;
+        fp: (left, right) forward foot positions."""
+        x, c = self.x, self.controller
+        if c is ctl.Controller.monolithic:
+            x[0, :6] = angles
+            x[0, 6:] = touch
+            return x
+        x[:, :3] = angles.reshape(2, 3)
+        x[:, 3] = touch
+        if c is ctl.Controller.global_sensing:
+            x[:, 4] = wo
+            x[:, 5] = wp
+            x[:, 6] = (0.0, 0.0) if fp is None else fp
+        elif c is ctl.Controller.both_sides:
+            x[0, 4:] = x[1, :4]
+            x[1, 4:] = x[0, :4]
+        return x
+
+
+def network_inputs(a: ctl.Architecture, angles: np.ndarray, touch: np.ndarray,
+                   wo: float = 0.0, wp: float = 0.0, fp: np.ndarray | None = None) -> np.ndarray:
+    """The (n_nets, n_inputs) input matrix from scaled sensors (a fresh array; see InputBuffer)."""
+    return InputBuffer(a).fill(np.asarray(angles, dtype=float), np.asarray(touch, dtype=float), wo, wp, fp).copy()
+
+
+class SteppingNetwork(ctl.Network):
+    """The networks with their recurrent state, stepped in Python as the compiled loop steps them;
+    `step` maps inputs to 6 motor outputs in [-1, 1]."""
+
+    def __init__(self, a: ctl.Architecture, weights: np.ndarray) -> None:
+        super().__init__(a, weights)
+        h, n = a.n_hidden, a.n_inputs
+        self._z = np.zeros((a.n_nets, n + 1 + h * (2 if a.cross else 1)))
+        self._z[:, n] = 1.0
+        self._zh = np.zeros((a.n_nets, h + 1))
+        self._zh[:, h] = 1.0  # the hidden layer's bias neuron
+        self._a = np.zeros((a.n_nets, h))  # hidden activations
+        self._n = n
+        #: The input slots of the packed vector: an InputBuffer filling this view saves a copy per step.
+        self.inputs = self._z[:, :n]
+
+    @property
+    def hidden(self) -> np.ndarray:
+        """(n_nets, n_hidden) hidden outputs of the last step."""
+        return self._zh[:, :-1]
+
+    def reset(self) -> None:
+        self._zh[:, :-1] = 0.0
+
+    def step(self, x: np.ndarray) -> np.ndarray:
+        """One synchronous update from the (n_nets, n_inputs) inputs; returns 6 outputs in JOINT_NAMES order."""
+        n, h = self._n, self.arch.n_hidden
+        z = self._z
+        if x is not self.inputs:
+            z[:, :n] = x
+        z[:, n + 1 : n + 1 + h] = self._zh[:, :-1]
+        if self.arch.cross:
+            z[:, n + 1 + h :] = self._zh[::-1, :-1]
+        a = self._a
+        ordered_dot(z, self.w_hidden, a)
+        _tanh_into(a, self._zh[:, :-1])
+        out = np.empty((self.arch.n_nets, self.w_output.shape[1]))
+        ordered_dot(self._zh, self.w_output, out)
+        _tanh_into(out, out)
+        return out.reshape(-1)
+
+
+def ordered_dot(z: np.ndarray, w: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """out = z @ w, summed over k = 0, 1, ... in that order with one rounding per multiply and add.
+
+    Why not np.matmul: BLAS picks a kernel for the CPU it runs on, and kernels sum in orders
+    of their own (with fused multiply-adds on some), so the same genome gave other bits on
+    another machine (the monolithic champions of results/previous_defaults, measured). Every
+    operation here is correctly rounded, so the result is the same on every IEEE machine, and
+    the compiled loop (bipedga/_loop.c) does exactly these operations.
+    """
+    np.multiply(z[:, :1], w[0], out=out)
+    for k in range(1, w.shape[0]):
+        out += z[:, k : k + 1] * w[k]
+    return out
+
+
+def _tanh_into(a: np.ndarray, out: np.ndarray) -> None:
+    """out = tanh(a) by the C library's scalar tanh, as the compiled loop computes it (numpy's
+    vectorised tanh differs in the last bit between CPU generations)."""
+    out[...] = np.reshape([math.tanh(v) for v in a.ravel().tolist()], out.shape)
 
 
 def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | None = None,
@@ -38,7 +144,7 @@ def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> Episo
     parts = ctl.split_genome(genome, spec.controller)
     morph = morphology_from_genes(parts.morphology, spec.body)
     ranges = joint_ranges(spec.body)
-    net = ctl.Network(arch, parts.weights * spec.network.weight_scale)
+    net = SteppingNetwork(arch, parts.weights * spec.network.weight_scale)
     initial_targets = ctl.to_range(parts.initial, ranges)
     n_steps = spec.episode.steps if steps is None else steps
     ep = spec.episode
@@ -72,7 +178,7 @@ def _evaluate(spec, genome, record, steps, world, disturbance, on_step) -> Episo
     traj = {k: np.zeros((n_steps,) + s) for k, s in TRAJECTORY_FIELDS.items()} if record else None
     hidden_log = np.zeros((n_steps, arch.hidden_size)) if record else None
 
-    inputs = ctl.InputBuffer(arch, out=net.inputs)
+    inputs = InputBuffer(arch, out=net.inputs)
     touch = np.zeros(2)
     scaled_buf, target_buf, velocity_buf = np.zeros(6), np.zeros(6), np.zeros(6)
     noisy = noise_rng is not None or spec_noise_rng is not None

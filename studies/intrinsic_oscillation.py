@@ -18,6 +18,7 @@ import sys
 import numpy as np
 
 from bipedga import controller as ctl
+from bipedga import reference
 from bipedga.body import joint_ranges
 from bipedga.ga import random_genes
 from bipedga.spec import Spec
@@ -29,13 +30,13 @@ def main() -> None:
     arch = ctl.architecture("decoupled")
     rng = np.random.default_rng(2003)
     genomes = random_genes(rng, (n, arch.genome_length), spec.ga.decimals)
-    x = ctl.network_inputs(arch, ctl.from_range(np.zeros(6), joint_ranges(spec.body)), np.ones(2))
+    x = reference.network_inputs(arch, ctl.from_range(np.zeros(6), joint_ranges(spec.body)), np.ones(2))
     h = arch.n_hidden
     rec0 = h * (arch.n_inputs + 1)
     moving, gains = 0, []
     for g in genomes:
         parts = ctl.split_genome(g, "decoupled")
-        net = ctl.Network(arch, parts.weights)
+        net = reference.SteppingNetwork(arch, parts.weights)
         tail = np.array([net.step(x).copy() for _ in range(1500)][-200:])
         moving += bool(np.ptp(tail, axis=0).max() > 0.01)
         w_rec = parts.weights[rec0 : rec0 + h * h].reshape(h, h)

@@ -20,7 +20,6 @@ import sys
 
 import numpy as np
 
-from bipedga import controller as ctl
 from bipedga import reference as loop_oracle  # the reference loop, whose inputs pass through InputBuffer.fill
 from studies.position_input_scaling import global_sensing_champions  # the global-sensing champion finder
 from studies.walker_check import check, write_csv  # the independent walker test and CSV writer
@@ -33,7 +32,7 @@ class ShiftedPositions:
 
     def __init__(self, start: int) -> None:
         self.start, self.calls, self.wp_at_start = start, 0, None
-        self.original = ctl.InputBuffer.fill
+        self.original = loop_oracle.InputBuffer.fill
 
     def __enter__(self):
         shifter = self
@@ -47,11 +46,11 @@ class ShiftedPositions:
                 wp, fp = wp - drift, np.asarray(fp) - drift
             return shifter.original(buf, angles, touch, wo, wp, fp)
 
-        ctl.InputBuffer.fill = fill
+        loop_oracle.InputBuffer.fill = fill
         return self
 
     def __exit__(self, *exc) -> None:
-        ctl.InputBuffer.fill = self.original
+        loop_oracle.InputBuffer.fill = self.original
 
 
 def main() -> None:

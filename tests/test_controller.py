@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from bipedga import controller as ctl
+from bipedga import reference
 from bipedga.body import JOINT_NAMES, joint_ranges
 from bipedga.errors import BipedgaError
 from bipedga.spec import BodySpec, Controller
@@ -86,7 +87,7 @@ def test_network_matches_reference_built_from_gene_names(controller):
     a = ctl.architecture(controller)
     rng = np.random.default_rng(CONTROLLERS.index(controller))
     weights = rng.uniform(-1, 1, a.n_weights)
-    net, ref = ctl.Network(a, weights), ReferenceNetwork(controller, weights)
+    net, ref = reference.SteppingNetwork(a, weights), ReferenceNetwork(controller, weights)
     for _ in range(6):
         x = rng.uniform(-1, 1, (a.n_nets, a.n_inputs))
         out, expected = net.step(x), ref.step(x)
@@ -108,16 +109,16 @@ def sig(a):
 
 
 def test_single_output_bias_moves_only_its_joint():
-    net = ctl.Network(ctl.architecture("decoupled"), _one_weight("decoupled", **{"w_out[hip_pitch<-bias]": 1.0}))
+    net = reference.SteppingNetwork(ctl.architecture("decoupled"), _one_weight("decoupled", **{"w_out[hip_pitch<-bias]": 1.0}))
     out = net.step(np.zeros((2, 4)))
     np.testing.assert_allclose(out, [0, sig(1), 0, 0, sig(1), 0], atol=1e-15)
-    mono = ctl.Network(ctl.architecture("monolithic"), _one_weight("monolithic", **{"w_out[right_knee<-bias]": 1.0}))
+    mono = reference.SteppingNetwork(ctl.architecture("monolithic"), _one_weight("monolithic", **{"w_out[right_knee<-bias]": 1.0}))
     np.testing.assert_allclose(mono.step(np.zeros((1, 8))), [0, 0, 0, 0, 0, sig(1)], atol=1e-15)
 
 
 def test_single_path_from_knee_sensor_to_knee_output():
     w = _one_weight("decoupled", **{"w_in[h2<-knee]": 1.0, "w_out[knee<-h2]": 1.0})
-    net = ctl.Network(ctl.architecture("decoupled"), w)
+    net = reference.SteppingNetwork(ctl.architecture("decoupled"), w)
     x = np.array([[0.3, -0.2, 0.8, 1.0], [0.1, 0.5, -0.4, -1.0]])
     np.testing.assert_allclose(net.step(x), [0, 0, sig(sig(0.8)), 0, 0, sig(sig(-0.4))], atol=1e-15)
     np.testing.assert_allclose(net.hidden, [[0, 0, sig(0.8), 0], [0, 0, sig(-0.4), 0]], atol=1e-15)
@@ -125,7 +126,7 @@ def test_single_path_from_knee_sensor_to_knee_output():
 
 def test_recurrent_and_cross_weights_act_one_step_later():
     w = _one_weight("coupled", **{"w_in[h1<-touch]": 1.0, "w_rec[h3<-h1]": 1.0, "w_cross[h0<-other_h1]": 1.0})
-    net = ctl.Network(ctl.architecture("coupled"), w)
+    net = reference.SteppingNetwork(ctl.architecture("coupled"), w)
     x = np.zeros((2, 4))
     x[:, 3] = [1.0, -1.0]  # left foot down, right foot up
     net.step(x)
@@ -139,7 +140,7 @@ def test_recurrent_and_cross_weights_act_one_step_later():
 
 def test_network_refuses_wrong_weight_count():
     with pytest.raises(BipedgaError, match="51 weights"):
-        ctl.Network(ctl.architecture("decoupled"), np.zeros(50))
+        reference.SteppingNetwork(ctl.architecture("decoupled"), np.zeros(50))
 
 
 # -- inputs -----------------------------------------------------------------------------
@@ -152,7 +153,7 @@ def test_network_inputs_follow_input_names():
                "right": dict(zip(("hip_roll", "hip_pitch", "knee", "touch"), [0.4, 0.5, 0.6, -1.0]))}
     for controller in TWO_NETS:
         a = ctl.architecture(controller)
-        x = ctl.network_inputs(a, angles, touch, wo=0.7, wp=2.5, fp=np.array([3.0, -4.0]))
+        x = reference.network_inputs(a, angles, touch, wo=0.7, wp=2.5, fp=np.array([3.0, -4.0]))
         assert x.shape == (2, a.n_inputs)
         for n, (own, other) in enumerate((("left", "right"), ("right", "left"))):
             for k, name in enumerate(a.input_names):
@@ -162,7 +163,7 @@ def test_network_inputs_follow_input_names():
                     expected = {"WO": 0.7, "WP": 2.5, "FP": [3.0, -4.0][n]}.get(name, sensors[own].get(name))
                 assert x[n, k] == expected, (controller, own, name)
     a = ctl.architecture("monolithic")
-    x = ctl.network_inputs(a, angles, touch)
+    x = reference.network_inputs(a, angles, touch)
     assert a.input_names == JOINT_NAMES + ("left_touch", "right_touch")
     np.testing.assert_array_equal(x, [[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 1.0, -1.0]])
 
@@ -174,15 +175,15 @@ def test_network_inputs_follow_input_names():
 def test_identical_inputs_give_identical_anatomical_commands(controller):
     a = ctl.architecture(controller)
     rng = np.random.default_rng(7)
-    net = ctl.Network(a, rng.uniform(-1, 1, a.n_weights))
+    net = reference.SteppingNetwork(a, rng.uniform(-1, 1, a.n_weights))
     for _ in range(20):
         leg = np.r_[rng.uniform(-1, 1, 3), rng.choice([-1.0, 1.0])]
-        x = ctl.network_inputs(a, np.tile(leg[:3], 2), np.array([leg[3], leg[3]]), wo=0.3, wp=1.2, fp=np.array([0.4, 0.4]))
+        x = reference.network_inputs(a, np.tile(leg[:3], 2), np.array([leg[3], leg[3]]), wo=0.3, wp=1.2, fp=np.array([0.4, 0.4]))
         assert np.array_equal(x[0], x[1])
         out = net.step(x)
         assert np.array_equal(out[:3], out[3:]), out
     # ...and different inputs do give different commands (the check above can fail).
-    x = ctl.network_inputs(a, np.array([0.5, 0.5, 0.5, -0.5, -0.5, -0.5]), np.array([1.0, -1.0]))
+    x = reference.network_inputs(a, np.array([0.5, 0.5, 0.5, -0.5, -0.5, -0.5]), np.array([1.0, -1.0]))
     out = net.step(x)
     assert not np.allclose(out[:3], out[3:])
 
@@ -192,7 +193,7 @@ def test_outputs_stay_in_minus_one_one(controller):
     a = ctl.architecture(controller)
     rng = np.random.default_rng(3)
     for w in (np.ones(a.n_weights), -np.ones(a.n_weights), rng.choice([-1.0, 1.0], a.n_weights)):
-        net = ctl.Network(a, w)
+        net = reference.SteppingNetwork(a, w)
         for scale in (1.0, 100.0):  # WP and FP are not normalised and can be large
             out = net.step(scale * rng.uniform(-1, 1, (a.n_nets, a.n_inputs)))
             assert np.all(np.abs(out) <= 1.0)

@@ -11,6 +11,7 @@ import pytest
 
 from bipedga import controller as ctl
 from bipedga import episode, sim
+from bipedga import reference as loop_reference
 from bipedga.body import build_urdf, joint_ranges, morphology_from_genes
 from bipedga.errors import BipedgaError
 from bipedga.executor import LocalExecutor
@@ -63,14 +64,14 @@ def test_control_loop_replayed_from_the_trajectory(make_spec, random_genome, con
     np.testing.assert_allclose(tr["joint_target"][:k0], np.tile(ctl.to_range(parts.initial, ranges), (k0, 1)))
     assert not tr["hidden"][:k0].any()
     # From step k0 on, a fresh network fed the recorded sensors reproduces every output.
-    ref = ctl.Network(a, parts.weights * spec.network.weight_scale)
+    ref = loop_reference.SteppingNetwork(a, parts.weights * spec.network.weight_scale)
     for t in range(k0, r.steps):
         scaled = np.clip(ctl.from_range(tr["joint_angle"][t - 1], ranges), -1, 1)
         touch = np.where(tr["foot_contact"][t - 1] > 0, 1.0, -1.0)
         feet_x = tr["foot_position"][t - 1][:, 0] - np.array([0.0, 0.0])  # feet start at x = 0
         wo = min(abs(tr["yaw"][t - 1]), spec.episode.max_yaw)
         pos = spec.network.position_input_scale
-        x = ctl.network_inputs(a, scaled, touch, wo, pos * tr["waist_position"][t - 1][0], pos * feet_x)
+        x = loop_reference.network_inputs(a, scaled, touch, wo, pos * tr["waist_position"][t - 1][0], pos * feet_x)
         out = ref.step(x)
         np.testing.assert_allclose(tr["motor_output"][t], out, atol=1e-12, err_msg=f"step {t}")
         np.testing.assert_allclose(tr["hidden"][t], ref.hidden.reshape(-1), atol=1e-12)
