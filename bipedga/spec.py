@@ -10,13 +10,15 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+import re
 import sys
 from enum import Enum
 from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator, model_validator
+from pydantic_core import PydanticCustomError
 
 from bipedga.errors import BipedgaError
 
@@ -33,6 +35,31 @@ class Controller(str, Enum):
 
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+
+#: Where a spec's data comes from, which decides what it may hold (docs/untrusted-input.md):
+#: "file", a spec or sweep file handed to bipedga; "stored", a spec bipedga wrote and reads back
+#: (a run directory's spec.yaml, the text in an HDF5 file); "program", values set by code or by
+#: command-line options.
+Origin = Literal["file", "stored", "program"]
+
+#: A spec file's name is an identifier: without --out it becomes the run directory runs/NAME.
+NAME_PATTERN = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]*")
+MAX_NAME_LENGTH = 100
+NAME_RULE = (f"must be an identifier of at most {MAX_NAME_LENGTH} ASCII letters, digits, '_', '-' and '.', "
+             "not starting with '.' (without --out the run directory is runs/NAME)")
+
+#: Why a file may not say where evaluations run, and how to say it instead.
+_PLACEMENT_RULES = {
+    "executor": "a file cannot choose where evaluations run (a Dask cluster takes connections on TCP ports); "
+                "choose it on the command line: --executor dask, or --scheduler tcp://HOST:PORT",
+    "scheduler": "a file cannot name a Dask scheduler (bipedga would connect to it and run what it sends back); "
+                 "give the address on the command line: --scheduler tcp://HOST:PORT",
+}
+
+
+def _origin(info: ValidationInfo) -> str:
+    return (info.context or {}).get("origin", "program")
 
 
 class BodySpec(_Section):
@@ -168,6 +195,17 @@ class RunSpec(_Section):
     chunk_size: int = Field(2, ge=1, le=100_000, description="[U] Genomes sent to a worker in one hand-off; small, so that episodes of very different lengths (a fall at step 100, a walk of 2000) still balance over the workers. Results never depend on it.")
     recycle_after: int = Field(5000, ge=0, description="[U] Replace local workers after this many evaluations each, bounding any memory growth; 0 never.")
 
+    @field_validator("executor", "scheduler")
+    @classmethod
+    def _placement_is_the_command_lines(cls, value: Any, info: ValidationInfo) -> Any:
+        default = cls.model_fields[info.field_name].default
+        origin = _origin(info)
+        if value == default or origin == "program":
+            return value
+        if origin == "stored":
+            return default  # where a stored run ran is a record, never an instruction to connect there
+        raise PydanticCustomError("placement", _PLACEMENT_RULES[info.field_name])
+
 
 class Spec(_Section):
     """A whole experiment."""
@@ -182,6 +220,17 @@ class Spec(_Section):
     ga: GASpec = Field(default_factory=GASpec, description="Genetic algorithm.")
     run: RunSpec = Field(default_factory=RunSpec, description="Replicates, seeds, executor.")
     record: RecordSpec = Field(default_factory=RecordSpec, description="What is stored.")
+
+    @field_validator("name")
+    @classmethod
+    def _name_is_an_identifier(cls, value: str, info: ValidationInfo) -> str:
+        origin = _origin(info)
+        if origin == "file" and not (len(value) <= MAX_NAME_LENGTH and NAME_PATTERN.fullmatch(value)):
+            raise PydanticCustomError("name", NAME_RULE)
+        # A stored name (a sweep point's "decoupled [controller=coupled]") is never a path, but it is shown.
+        if origin == "stored" and not value.isprintable():
+            raise PydanticCustomError("name", "must be printable text (no control characters)")
+        return value
 
     def with_overrides(self, **sections: dict[str, Any]) -> Spec:
         """A copy with some fields of some sections replaced, validated again."""
@@ -218,15 +267,17 @@ def _short(value: Any, width: int = 60) -> str:
     return text if len(text) <= width else f"{text[:width - 20]}...({len(text)} characters)"
 
 
-def parse_spec(data: Any, source: str = "spec") -> Spec:
-    """Validate a mapping into a Spec; errors name the field path and the problem."""
+def parse_spec(data: Any, source: str = "spec", *, origin: Origin = "program") -> Spec:
+    """Validate a mapping into a Spec under the rules of its `origin`; errors name the field path and the problem."""
     if not isinstance(data, dict):
         raise BipedgaError(f"{source}: a spec must be a YAML mapping of sections, got {type(data).__name__}")
     try:
-        return Spec.model_validate(data)
+        return Spec.model_validate(data, context={"origin": origin})
     except ValidationError as exc:
-        err = exc.errors()[0]
-        more = f" (and {len(exc.errors()) - 1} more)" if len(exc.errors()) > 1 else ""
+        # A scheduler address in a file is named first, whatever else is wrong: it is the one not to miss.
+        errors = sorted(exc.errors(), key=lambda e: (e["type"], e["loc"][-1:]) != ("placement", ("scheduler",)))
+        err = errors[0]
+        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
             msg = "unknown field"
@@ -368,9 +419,10 @@ def read_yaml_file(path: str | Path, what: str = "spec") -> Any:
     return safe_yaml(text, str(path))
 
 
-def load_spec(path: str | Path) -> Spec:
-    """Read and validate a YAML spec file."""
-    return parse_spec(read_yaml_file(path, "spec"), source=str(path))
+def load_spec(path: str | Path, *, origin: Literal["file", "stored"] = "stored") -> Spec:
+    """Read and validate a YAML spec file: one handed to bipedga (origin "file": its name an identifier, no
+    say in where evaluations run) or one bipedga wrote (a run directory's spec.yaml: where it ran is dropped)."""
+    return parse_spec(read_yaml_file(path, "spec"), source=str(path), origin=origin)
 
 
 #: Fields added after runs were stored, with the value that reproduces those runs. A stored spec
@@ -408,12 +460,16 @@ def with_legacy_fields(data: Any) -> Any:
 def spec_from_text(text: str, source: str = "spec") -> Spec:
     """Parse a spec stored as YAML text (in an HDF5 attribute), with the same rules as a spec file;
     fields it predates take their legacy values."""
-    return parse_spec(with_legacy_fields(safe_yaml(text, source)), source=source)
+    return parse_spec(with_legacy_fields(safe_yaml(text, source)), source=source, origin="stored")
 
 
 def dump_spec(spec: Spec) -> str:
-    """The resolved spec as YAML text, every default written out."""
-    return yaml.safe_dump(spec.model_dump(mode="json"), sort_keys=False)
+    """The resolved spec as YAML text, every default written out, and where evaluations run at its defaults."""
+    data = spec.model_dump(mode="json")
+    # run.executor and run.scheduler are the command line's choice for this invocation, not a setting of the
+    # run: stored, a scheduler's address would leak to whoever gets the file and be refused in a spec file.
+    data["run"].update(executor=RunSpec.model_fields["executor"].default, scheduler=RunSpec.model_fields["scheduler"].default)
+    return yaml.safe_dump(data, sort_keys=False)
 
 
 def reference_table() -> str:
