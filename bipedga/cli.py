@@ -62,9 +62,13 @@ def _check_options(**values: int | None) -> None:
 
 
 def _spec_with(spec_path: Path, **run_overrides):
+    """The spec file's spec, read under the rules for files handed to bipedga, with the command line's options.
+
+    Only here may where evaluations run (executor, scheduler) be set: the file itself cannot set it.
+    """
     from bipedga.spec import load_spec
 
-    spec = load_spec(spec_path)
+    spec = load_spec(spec_path, origin="file")
     run = {k: v for k, v in run_overrides.items() if k in ("seed", "replicates", "workers", "executor", "scheduler") and v is not None}
     ga = {"generations": run_overrides.get("generations")} if run_overrides.get("generations") is not None else {}
     if run or ga:
@@ -105,6 +109,7 @@ def evolve(
     _check_options(workers=workers, seed=seed, replicates=replicates, generations=generations)
     spec = _spec_with(spec_path, seed=seed, replicates=replicates, workers=workers, generations=generations,
                       executor=executor or ("dask" if scheduler else None), scheduler=scheduler)
+    # The file's name is an identifier (spec.NAME_PATTERN, checked as it was read): one directory inside runs/.
     _run_evolution(spec, out or Path("runs") / spec.name, overwrite=overwrite, resume=resume)
 
 
@@ -124,7 +129,7 @@ def resume(
     _check_options(workers=workers, replicates=replicates, generations=generations)
     if not (run_dir / "spec.yaml").is_file():
         _fail(f"{run_dir}: no run to resume (spec.yaml missing)")
-    spec = load_spec(run_dir / "spec.yaml")
+    spec = load_spec(run_dir / "spec.yaml", origin="stored")  # where it ran before is not followed: only the options say
     executor = executor or ("dask" if scheduler else None)
     over = {k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None}
     if replicates is not None:

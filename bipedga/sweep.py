@@ -60,6 +60,9 @@ UNSWEEPABLE = frozenset({"run.seed", "name"}) | EXECUTION_FIELDS
 #: re-run, or writes a generation, another keeps the worker busy.
 REPLICATES_PER_WORKER = 2
 MAX_NAME = 150  # characters of a point's directory name before it is shortened with a hash
+#: A point's directory name: what point_name writes (any other character becomes '_'), one plain directory
+#: inside the sweep directory. Names read back from a sweep.json are held to it too.
+POINT_DIR = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._,=+-]*")
 
 
 class SweepFile(BaseModel):
@@ -179,6 +182,14 @@ def point_name(values: dict[str, Any]) -> str:
     return name
 
 
+def check_point_dir(name: Any, source: str) -> str:
+    """`name` if it is one plain directory name inside the sweep directory (POINT_DIR, at most MAX_NAME), else refuse it."""
+    if not isinstance(name, str) or len(name) > MAX_NAME or not POINT_DIR.fullmatch(name):
+        raise BipedgaError(f"{source}: point directory {name!r} is not a plain directory name inside the sweep "
+                           f"(letters, digits and ._,=+-, at most {MAX_NAME} characters, not starting with '.')")
+    return name
+
+
 def _parse_set(option: str) -> tuple[str, list[Any]]:
     name, sep, text = option.partition("=")
     if not sep or not name.strip():
@@ -220,15 +231,16 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
         base_path = path.parent / sweep.base
         if not base_path.is_file():
             raise BipedgaError(f"{base_path}: base spec file not found (base: in {path})")
-        base = load_spec(base_path).model_dump(mode="json")
+        base = load_spec(base_path, origin="file").model_dump(mode="json")
     else:
-        base = parse_spec(copy.deepcopy(sweep.spec), source=f"{path}: spec").model_dump(mode="json")
+        base = parse_spec(copy.deepcopy(sweep.spec), source=f"{path}: spec", origin="file").model_dump(mode="json")
     if not isinstance(sweep.overrides, dict):
         raise BipedgaError(f"{path}: overrides must be a mapping of spec sections")
     base = deep_update(base, copy.deepcopy(sweep.overrides))
-    if execution:
+    base_spec = parse_spec(base, source=f"{path}: overrides", origin="file")
+    if execution:  # the command line's, applied once the file's own settings have passed the rules for files
         base["run"].update({k: v for k, v in execution.items() if v is not None})
-    base_spec = parse_spec(base, source=f"{path}: overrides")
+        base_spec = parse_spec(base, source="options")
 
     if sweep.points is not None:
         return Sweep(path, *_listed_points(sweep.points, base, base_spec, str(path)), sweep.rerun_steps)
@@ -255,7 +267,7 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
             if j != i:  # two entries that validate to one value (30 and 30.0, or written twice)
                 raise BipedgaError(f"{path}: grid field {k!r} lists the same value twice "
                                    f"({value_text(sweep.grid[k][j])} and {value_text(sweep.grid[k][i])})")
-        name = point_name(values)
+        name = check_point_dir(point_name(values), f"{path}: point {label}")
         if name in names:
             raise BipedgaError(f"{path}: points {names[name]} and {label} would share the directory {name!r}")
         names[name] = label
@@ -291,7 +303,7 @@ def _listed_points(listed: list[dict[str, Any]], base: dict, base_spec: Spec, so
         j = seen.setdefault(json.dumps(values), i)
         if j != i:  # e.g. {physics.friction: 1.0} next to {}, when the base's friction is 1
             raise BipedgaError(f"{source}: points {j + 1} and {i + 1} are the same setting ({label})")
-        name = point_name({k: values[k] for k in written}) if written else "base"
+        name = check_point_dir(point_name({k: values[k] for k in written}) if written else "base", f"{source}: point {i + 1}")
         points.append(Point(values, name, spec, tuple(written)))
     names = [p.name for p in points]
     for i, name in enumerate(names):
