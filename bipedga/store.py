@@ -129,11 +129,82 @@ def _open(path: Path, kind: str | None, in_memory: bool = False) -> h5py.File:
             raise BipedgaError(f"{path}: written in bipedga file format {version}; this bipedga reads format {FORMAT_VERSION}")
         if kind is not None and f.attrs.get("kind") != kind:
             raise BipedgaError(f"{path}: is a bipedga {f.attrs.get('kind')} file, not {a_noun}")
+        _check_links(path, f)
         _check_layout(path, f, str(f.attrs.get("kind")))
     except BaseException:
         f.close()
         raise
     return f
+
+
+def _shown(name: bytes | str) -> str:
+    """An object's name from a file, as an error shows it: escaped if it holds control characters, cut short."""
+    text = name.decode("utf-8", "replace") if isinstance(name, bytes) else name
+    text = text if text.isprintable() else repr(text)
+    return text if len(text) <= 100 else text[:90] + "..."
+
+
+#: What HDF5 links other than hard links are; bipedga writes none.
+_LINK_KINDS = {h5py.h5l.TYPE_SOFT: "a soft link", h5py.h5l.TYPE_EXTERNAL: "an external link (to another file)"}
+#: Files whose links were checked, by (device, inode, size, mtime): a run's file is read many times over, and a
+#: file bipedga writes is replaced whole (a new inode) whenever it changes.
+_LINKS_CHECKED: set[tuple[int, int, int, int]] = set()
+
+
+def _check_links(path: Path, f: h5py.File) -> None:
+    """Refuse a file holding any link but a hard one, before any object in it is opened.
+
+    Following an external link makes HDF5 open the file it names (anywhere: another user's file, a FIFO that
+    blocks, a network mount); a soft link can stand in for a dataset under another name. HDF5's link
+    traversal (H5Lvisit) lists links without following them.
+    """
+    try:
+        st = os.stat(path)
+        key = (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+    except OSError:
+        key = None
+    if key is not None and key in _LINKS_CHECKED:
+        return
+    found: list[tuple[bytes, int]] = []
+
+    def visit(name: bytes, info: h5py.h5l.LinkInfo) -> int | None:
+        if info.type != h5py.h5l.TYPE_HARD:
+            found.append((name, info.type))
+            return 1  # stops the traversal
+        return None
+
+    f.id.links.visit(visit, info=True)
+    if found:
+        name, kind = found[0]
+        raise BipedgaError(f"{path}: /{_shown(name)} is {_LINK_KINDS.get(kind, f'a link of type {kind}')}; "
+                           "a bipedga file holds only its own data, and no link in it is followed")
+    if key is not None:
+        if len(_LINKS_CHECKED) >= 1024:
+            _LINKS_CHECKED.clear()
+        _LINKS_CHECKED.add(key)
+
+
+#: The HDF5 filters bipedga writes; for any other, HDF5 would look for a plugin library to load.
+_FILTERS = {h5py.h5z.FILTER_DEFLATE: "gzip", h5py.h5z.FILTER_SHUFFLE: "shuffle"}
+
+
+def _check_storage(path: Path, ds: h5py.Dataset) -> None:
+    """Refuse a dataset whose data lives outside the file (external raw files, a virtual dataset's sources) or
+    passes through a filter bipedga never writes, before it is read."""
+    if not isinstance(ds, h5py.Dataset):
+        raise BipedgaError(f"{path}: {_shown(ds.name)} is not a dataset; the file is damaged or was edited")
+    if ds.is_virtual:
+        raise BipedgaError(f"{path}: {_shown(ds.name)} is a virtual dataset (its data would be read from other files); "
+                           "a bipedga file holds only its own data")
+    if ds.external:
+        raise BipedgaError(f"{path}: {_shown(ds.name)} keeps its data in an external file; a bipedga file holds only "
+                           "its own data")
+    plist = ds.id.get_create_plist()
+    for i in range(plist.get_nfilters()):
+        code = plist.get_filter(i)[0]
+        if code not in _FILTERS:
+            raise BipedgaError(f"{path}: {_shown(ds.name)} is encoded with HDF5 filter {code}, which bipedga never "
+                               "writes (reading it would load a plugin library)")
 
 
 #: Columns per step accepted in a stored trajectory (the widest field today is the 8 hidden
@@ -176,7 +247,9 @@ _DIMS_SEEN: dict[str, _Dims] = {}
 
 
 def _expect(path: Path, ds: h5py.Dataset, *dims: tuple[int, int]) -> None:
-    """Refuse a dataset whose shape (or element size) is not within `dims`, each (low, high) inclusive, before it is read."""
+    """Refuse a dataset whose shape (or element size) is not within `dims`, each (low, high) inclusive, or whose
+    storage reaches outside the file (`_check_storage`), before it is read."""
+    _check_storage(path, ds)
     shape = ds.shape or ()
     fits = len(shape) == len(dims) and all(lo <= n <= hi for n, (lo, hi) in zip(shape, dims))
     if not fits or ds.dtype.itemsize > 8:
