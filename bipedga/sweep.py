@@ -46,7 +46,7 @@ from bipedga.evolve import (
 )
 from bipedga.executor import POLL_SECONDS, Executor, InlineExecutor
 from bipedga.limits import check_resources
-from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, spec_from_text, yaml_values
+from bipedga.spec import Spec, load_spec, parse_spec, read_yaml_file, spec_from_text, upper_bound, yaml_values
 
 MAX_POINTS = 10_000  # a bigger grid is almost surely a typo (a list where a range was meant), not a screen
 MANIFEST = "sweep.json"
@@ -360,6 +360,7 @@ def check_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> Non
 
 
 def _check_same_sweep(sweep: Sweep, out: Path, stored: dict) -> None:
+    _check_manifest_points(stored, out / MANIFEST)
     new = sweep.manifest()
     if stored.get("format") != FORMAT:
         raise BipedgaError(f"{out / MANIFEST}: not a bipedga sweep manifest")
@@ -639,10 +640,30 @@ def _csv_cell(value: Any) -> Any:
     return repr(value) if isinstance(value, float) else value
 
 
+def _check_manifest_points(manifest: Any, path: Path) -> None:
+    """Refuse a manifest whose points are not directories inside the sweep or claim more replicates than a run
+    can have: a sweep.json is a file like any other, and its names become paths that are read."""
+    points = manifest.get("points") if isinstance(manifest, dict) else None
+    if not isinstance(points, list) or len(points) > MAX_POINTS or not all(isinstance(p, dict) for p in points):
+        raise BipedgaError(f"{path}: not a bipedga sweep manifest (points must be a list of at most {MAX_POINTS} points)")
+    most = upper_bound("run.replicates")
+    for p in points:
+        check_point_dir(p.get("name"), f"{path}: point")
+        n = p.get("replicates")
+        if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= most:
+            raise BipedgaError(f"{path}: point {p['name']!r} claims {_short_repr(n)} replicates (1 to {most})")
+
+
+def _short_repr(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:30] + "..."
+
+
 def load_outcomes(out: Path) -> tuple[dict, list[ReplicateOutcome], int]:
     """A sweep directory's manifest, the outcomes of its finished replicates, and how many are not finished."""
     out = Path(out)
     manifest = _read_json(out / MANIFEST, "sweep manifest")
+    _check_manifest_points(manifest, out / MANIFEST)
     outcomes, missing = [], 0
     for p in manifest["points"]:
         for r in range(p["replicates"]):
