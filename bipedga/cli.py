@@ -11,6 +11,7 @@ from typing import Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
@@ -24,7 +25,8 @@ err_console = Console(stderr=True)
 
 
 def _fail(message: str, code: int = 1) -> None:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    # escaped: a message quotes values from files, and "[/]" read as Rich markup would end in a traceback
+    err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
 
 
@@ -83,7 +85,7 @@ def validate(spec_path: Path = typer.Argument(..., metavar="SPEC", help="Experim
     from bipedga.spec import dump_spec
 
     spec = _spec_with(spec_path)
-    console.print(dump_spec(spec), highlight=False, end="")
+    console.print(dump_spec(spec), highlight=False, markup=False, end="")
     a = architecture(spec.controller)
     console.print(f"[green]ok[/]: {spec_path} ({a.controller.value}: {a.n_weights} weights, genome length {a.genome_length})")
 
@@ -154,8 +156,8 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     except BaseException:
         executor.close()
         raise
-    console.print(f"[bold]bipedga {__version__}[/] evolving [cyan]{spec.name}[/] ({spec.controller.value}) "
-                  f"into {run_dir} on a {executor.description}", highlight=False)
+    console.print(f"[bold]bipedga {__version__}[/] evolving [cyan]{escape(spec.name)}[/] ({spec.controller.value}) "
+                  f"into {escape(str(run_dir))} on a {executor.description}", highlight=False)
     total = spec.run.replicates * spec.ga.generations
     stats = {"evals": 0, "t0": time.perf_counter()}
     progress = Progress(TextColumn("[bold]{task.fields[rep]}[/] gen {task.fields[gen]}"), BarColumn(),
@@ -182,7 +184,7 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     finally:
         executor.close()
     elapsed = time.perf_counter() - stats["t0"]
-    table = Table(title=f"{spec.name}: {spec.controller.value}")
+    table = Table(title=escape(f"{spec.name}: {spec.controller.value}"))
     for col in ("replicate", "generations", "best fitness (ul)", "found in generation", "status"):
         table.add_column(col, justify="right")
     for s in summaries:
@@ -444,7 +446,8 @@ def run() -> None:
     try:
         app()
     except BipedgaError as exc:
-        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        # escaped: an error quotes values from files, which Rich would otherwise read as markup
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         sys.exit(1)
     finally:
         # The command is over and its exit code decided: a signal from here on could only break
