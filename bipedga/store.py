@@ -220,6 +220,7 @@ class _Dims:
     population: int
     generations: int
     steps: int
+    controller: str
 
 
 def _stored_dims(path: Path, f: h5py.File, kind: str) -> _Dims:
@@ -235,7 +236,7 @@ def _stored_dims(path: Path, f: h5py.File, kind: str) -> _Dims:
     if dims is None:
         spec = spec_from_text(text, source=f"{path} (stored spec)")
         dims = _Dims(ctl.architecture(spec.controller).genome_length, spec.ga.population, spec.ga.generations,
-                     spec.episode.steps)
+                     spec.episode.steps, spec.controller.value)
         if len(_DIMS_SEEN) >= 64:
             _DIMS_SEEN.clear()
         _DIMS_SEEN[text] = dims
@@ -265,6 +266,10 @@ def _check_layout(path: Path, f: h5py.File, kind: str) -> None:
         return
     try:
         d = _stored_dims(path, f, kind)
+        # The controller attribute repeats the stored spec's, and is shown (titles): it may say nothing else.
+        if "controller" in f.attrs and str(f.attrs["controller"]) != d.controller:
+            raise BipedgaError(f"{path}: its controller attribute {_shown(str(f.attrs['controller']))} is not its stored "
+                               f"spec's ({d.controller}); the file is damaged or was edited")
         L = d.genome_length
         if kind == "champion":
             _expect(path, f["genome"], (L, L))
