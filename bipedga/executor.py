@@ -354,7 +354,8 @@ class _DaskBatch:
 
 
 def make_executor(run: RunSpec) -> Executor:
-    """The executor a run spec asks for."""
+    """The executor a run spec asks for. Its executor and scheduler are the command line's: a spec read from a
+    file cannot hold any but the defaults (refused in a spec or sweep file, dropped from a stored one)."""
     if run.executor == "dask":
         return DaskExecutor(run.scheduler, run.workers)
     if run.workers == 0:

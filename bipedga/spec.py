@@ -458,8 +458,8 @@ def with_legacy_fields(data: Any) -> Any:
 
 
 def spec_from_text(text: str, source: str = "spec") -> Spec:
-    """Parse a spec stored as YAML text (in an HDF5 attribute), with the same rules as a spec file;
-    fields it predates take their legacy values."""
+    """Parse a spec stored as YAML text (in an HDF5 attribute), with a spec file's YAML rules, as a stored spec
+    (origin "stored": where it ran is dropped); fields it predates take their legacy values."""
     return parse_spec(with_legacy_fields(safe_yaml(text, source)), source=source, origin="stored")
 
 
