@@ -11,6 +11,7 @@ from typing import Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
@@ -24,7 +25,8 @@ err_console = Console(stderr=True)
 
 
 def _fail(message: str, code: int = 1) -> None:
-    err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    # escaped: a message quotes values from files, and "[/]" read as Rich markup would end in a traceback
+    err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
 
 
@@ -62,9 +64,13 @@ def _check_options(**values: int | None) -> None:
 
 
 def _spec_with(spec_path: Path, **run_overrides):
+    """The spec file's spec, read under the rules for files handed to bipedga, with the command line's options.
+
+    Only here may where evaluations run (executor, scheduler) be set: the file itself cannot set it.
+    """
     from bipedga.spec import load_spec
 
-    spec = load_spec(spec_path)
+    spec = load_spec(spec_path, origin="file")
     run = {k: v for k, v in run_overrides.items() if k in ("seed", "replicates", "workers", "executor", "scheduler") and v is not None}
     ga = {"generations": run_overrides.get("generations")} if run_overrides.get("generations") is not None else {}
     if run or ga:
@@ -79,7 +85,7 @@ def validate(spec_path: Path = typer.Argument(..., metavar="SPEC", help="Experim
     from bipedga.spec import dump_spec
 
     spec = _spec_with(spec_path)
-    console.print(dump_spec(spec), highlight=False, end="")
+    console.print(dump_spec(spec), highlight=False, markup=False, end="")
     a = architecture(spec.controller)
     console.print(f"[green]ok[/]: {spec_path} ({a.controller.value}: {a.n_weights} weights, genome length {a.genome_length})")
 
@@ -105,6 +111,7 @@ def evolve(
     _check_options(workers=workers, seed=seed, replicates=replicates, generations=generations)
     spec = _spec_with(spec_path, seed=seed, replicates=replicates, workers=workers, generations=generations,
                       executor=executor or ("dask" if scheduler else None), scheduler=scheduler)
+    # The file's name is an identifier (spec.NAME_PATTERN, checked as it was read): one directory inside runs/.
     _run_evolution(spec, out or Path("runs") / spec.name, overwrite=overwrite, resume=resume)
 
 
@@ -124,7 +131,7 @@ def resume(
     _check_options(workers=workers, replicates=replicates, generations=generations)
     if not (run_dir / "spec.yaml").is_file():
         _fail(f"{run_dir}: no run to resume (spec.yaml missing)")
-    spec = load_spec(run_dir / "spec.yaml")
+    spec = load_spec(run_dir / "spec.yaml", origin="stored")  # where it ran before is not followed: only the options say
     executor = executor or ("dask" if scheduler else None)
     over = {k: v for k, v in dict(workers=workers, executor=executor, scheduler=scheduler).items() if v is not None}
     if replicates is not None:
@@ -149,8 +156,8 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     except BaseException:
         executor.close()
         raise
-    console.print(f"[bold]bipedga {__version__}[/] evolving [cyan]{spec.name}[/] ({spec.controller.value}) "
-                  f"into {run_dir} on a {executor.description}", highlight=False)
+    console.print(f"[bold]bipedga {__version__}[/] evolving [cyan]{escape(spec.name)}[/] ({spec.controller.value}) "
+                  f"into {escape(str(run_dir))} on a {executor.description}", highlight=False)
     total = spec.run.replicates * spec.ga.generations
     stats = {"evals": 0, "t0": time.perf_counter()}
     progress = Progress(TextColumn("[bold]{task.fields[rep]}[/] gen {task.fields[gen]}"), BarColumn(),
@@ -177,7 +184,7 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     finally:
         executor.close()
     elapsed = time.perf_counter() - stats["t0"]
-    table = Table(title=f"{spec.name}: {spec.controller.value}")
+    table = Table(title=escape(f"{spec.name}: {spec.controller.value}"))
     for col in ("replicate", "generations", "best fitness (ul)", "found in generation", "status"):
         table.add_column(col, justify="right")
     for s in summaries:
@@ -447,7 +454,8 @@ def run() -> None:
     try:
         app()
     except BipedgaError as exc:
-        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        # escaped: an error quotes values from files, which Rich would otherwise read as markup
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         sys.exit(1)
     finally:
         # The command is over and its exit code decided: a signal from here on could only break

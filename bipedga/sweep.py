@@ -52,6 +52,7 @@ from bipedga.spec import (
     parse_spec,
     read_yaml_file,
     spec_from_text,
+    upper_bound,
     with_legacy_fields,
     yaml_values,
 )
@@ -68,6 +69,9 @@ UNSWEEPABLE = frozenset({"run.seed", "name"}) | EXECUTION_FIELDS
 #: re-run, or writes a generation, another keeps the worker busy.
 REPLICATES_PER_WORKER = 2
 MAX_NAME = 150  # characters of a point's directory name before it is shortened with a hash
+#: A point's directory name: what point_name writes (any other character becomes '_'), one plain directory
+#: inside the sweep directory. Names read back from a sweep.json are held to it too.
+POINT_DIR = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._,=+-]*")
 
 
 class SweepFile(BaseModel):
@@ -191,6 +195,14 @@ def point_name(values: dict[str, Any]) -> str:
     return name
 
 
+def check_point_dir(name: Any, source: str) -> str:
+    """`name` if it is one plain directory name inside the sweep directory (POINT_DIR, at most MAX_NAME), else refuse it."""
+    if not isinstance(name, str) or len(name) > MAX_NAME or not POINT_DIR.fullmatch(name):
+        raise BipedgaError(f"{source}: point directory {name!r} is not a plain directory name inside the sweep "
+                           f"(letters, digits and ._,=+-, at most {MAX_NAME} characters, not starting with '.')")
+    return name
+
+
 def _parse_set(option: str) -> tuple[str, list[Any]]:
     name, sep, text = option.partition("=")
     if not sep or not name.strip():
@@ -234,16 +246,19 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
         base_path = path.parent / sweep.base
         if not base_path.is_file():
             raise BipedgaError(f"{base_path}: base spec file not found (base: in {path})")
-        start = pinned_spec(read_yaml_file(base_path, "spec"), str(base_path)) if sweep.pinned else load_spec(base_path)
+        start = (pinned_spec(read_yaml_file(base_path, "spec"), str(base_path)) if sweep.pinned
+                 else load_spec(base_path, origin="file"))
     else:
-        start = (pinned_spec if sweep.pinned else parse_spec)(copy.deepcopy(sweep.spec), f"{path}: spec")
+        start = (pinned_spec(copy.deepcopy(sweep.spec), f"{path}: spec") if sweep.pinned
+                 else parse_spec(copy.deepcopy(sweep.spec), source=f"{path}: spec", origin="file"))
     base = start.model_dump(mode="json")
     if not isinstance(sweep.overrides, dict):
         raise BipedgaError(f"{path}: overrides must be a mapping of spec sections")
     base = deep_update(base, copy.deepcopy(sweep.overrides))
-    if execution:
+    base_spec = parse_spec(base, source=f"{path}: overrides", origin="file")
+    if execution:  # the command line's, applied once the file's own settings have passed the rules for files
         base["run"].update({k: v for k, v in execution.items() if v is not None})
-    base_spec = parse_spec(base, source=f"{path}: overrides")
+        base_spec = parse_spec(base, source="options")
 
     stored = None if sweep.specs is None else path.parent / sweep.specs
     if sweep.points is not None:
@@ -272,7 +287,7 @@ def load_sweep(path: str | Path, sets: Sequence[str] = (), execution: dict[str, 
             if j != i:  # two entries that validate to one value (30 and 30.0, or written twice)
                 raise BipedgaError(f"{path}: grid field {k!r} lists the same value twice "
                                    f"({value_text(sweep.grid[k][j])} and {value_text(sweep.grid[k][i])})")
-        name = point_name(values)
+        name = check_point_dir(point_name(values), f"{path}: point {label}")
         if name in names:
             raise BipedgaError(f"{path}: points {names[name]} and {label} would share the directory {name!r}")
         names[name] = label
@@ -294,7 +309,7 @@ def pinned_spec(data: Any, source: str) -> Spec:
             more = f" (and {len(missing) - 1} more)" if len(missing) > 1 else ""
             raise BipedgaError(f"{source}: pinned: true, but {missing[0]}{more} is not written out and has no legacy "
                                "value (spec.LEGACY_VALUES): a pinned base is a resolved spec (bipedga.spec.dump_spec)")
-    return parse_spec(data, source=source)
+    return parse_spec(data, source=source, origin="file")  # a file: its name an identifier, no scheduler
 
 
 def check_stored_specs(sweep: Sweep) -> Sweep:
@@ -343,7 +358,7 @@ def _listed_points(listed: list[dict[str, Any]], base: dict, base_spec: Spec, so
         j = seen.setdefault(json.dumps(values), i)
         if j != i:  # e.g. {physics.friction: 1.0} next to {}, when the base's friction is 1
             raise BipedgaError(f"{source}: points {j + 1} and {i + 1} are the same setting ({label})")
-        name = point_name({k: values[k] for k in written}) if written else "base"
+        name = check_point_dir(point_name({k: values[k] for k in written}) if written else "base", f"{source}: point {i + 1}")
         points.append(Point(values, name, spec, tuple(written)))
     names = [p.name for p in points]
     for i, name in enumerate(names):
@@ -400,6 +415,7 @@ def check_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> Non
 
 
 def _check_same_sweep(sweep: Sweep, out: Path, stored: dict) -> None:
+    _check_manifest_points(stored, out / MANIFEST)
     new = sweep.manifest()
     if stored.get("format") != FORMAT:
         raise BipedgaError(f"{out / MANIFEST}: not a bipedga sweep manifest")
@@ -679,10 +695,30 @@ def _csv_cell(value: Any) -> Any:
     return repr(value) if isinstance(value, float) else value
 
 
+def _check_manifest_points(manifest: Any, path: Path) -> None:
+    """Refuse a manifest whose points are not directories inside the sweep or claim more replicates than a run
+    can have: a sweep.json is a file like any other, and its names become paths that are read."""
+    points = manifest.get("points") if isinstance(manifest, dict) else None
+    if not isinstance(points, list) or len(points) > MAX_POINTS or not all(isinstance(p, dict) for p in points):
+        raise BipedgaError(f"{path}: not a bipedga sweep manifest (points must be a list of at most {MAX_POINTS} points)")
+    most = upper_bound("run.replicates")
+    for p in points:
+        check_point_dir(p.get("name"), f"{path}: point")
+        n = p.get("replicates")
+        if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= most:
+            raise BipedgaError(f"{path}: point {p['name']!r} claims {_short_repr(n)} replicates (1 to {most})")
+
+
+def _short_repr(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:30] + "..."
+
+
 def load_outcomes(out: Path) -> tuple[dict, list[ReplicateOutcome], int]:
     """A sweep directory's manifest, the outcomes of its finished replicates, and how many are not finished."""
     out = Path(out)
     manifest = _read_json(out / MANIFEST, "sweep manifest")
+    _check_manifest_points(manifest, out / MANIFEST)
     outcomes, missing = [], 0
     for p in manifest["points"]:
         for r in range(p["replicates"]):
