@@ -102,17 +102,23 @@ def evolve(
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing run directory."),
     resume: bool = typer.Option(False, "--resume", help="Continue the unfinished replicates in --out."),
+    replicate: Optional[list[int]] = typer.Option(None, "--replicate",
+                                                  help="Evolve only this replicate (0-based; repeatable), bit for bit as in the whole run."),
 ) -> None:
     """Evolve controllers as the spec says; every generation goes to RUN_DIR as HDF5.
 
     With --resume, SPEC and the options must match the run's spec.yaml (only where evaluations
-    run may change); the first difference is named.
+    run may change); the first difference is named. --replicate K runs replicate K alone, as an
+    array job or a later session would: replicate K draws only from (seed, K, generation).
     """
     _check_options(workers=workers, seed=seed, replicates=replicates, generations=generations)
     spec = _spec_with(spec_path, seed=seed, replicates=replicates, workers=workers, generations=generations,
                       executor=executor or ("dask" if scheduler else None), scheduler=scheduler)
     # The file's name is an identifier (spec.NAME_PATTERN, checked as it was read): one directory inside runs/.
-    _run_evolution(spec, out or Path("runs") / spec.name, overwrite=overwrite, resume=resume)
+    for r in replicate or []:
+        if not 0 <= r < spec.run.replicates:
+            _fail(f"--replicate {r}: the spec has replicates 0-{spec.run.replicates - 1} (run.replicates {spec.run.replicates})")
+    _run_evolution(spec, out or Path("runs") / spec.name, overwrite=overwrite, resume=resume, only=replicate or None)
 
 
 @app.command()
@@ -141,7 +147,7 @@ def resume(
     _run_evolution(spec, run_dir, overwrite=False, resume=True)
 
 
-def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
+def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool, only: list[int] | None = None) -> None:
     from bipedga.evolve import GenerationStatus, prepare_run_dir
     from bipedga.evolve import evolve as run_evolve
     from bipedga.executor import make_executor
@@ -158,7 +164,8 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
         raise
     console.print(f"[bold]bipedga {__version__}[/] evolving [cyan]{escape(spec.name)}[/] ({spec.controller.value}) "
                   f"into {escape(str(run_dir))} on a {executor.description}", highlight=False)
-    total = spec.run.replicates * spec.ga.generations
+    chosen = sorted(set(only)) if only else list(range(spec.run.replicates))
+    total = len(chosen) * spec.ga.generations
     stats = {"evals": 0, "t0": time.perf_counter()}
     progress = Progress(TextColumn("[bold]{task.fields[rep]}[/] gen {task.fields[gen]}"), BarColumn(),
                         TextColumn("best {task.fields[best]}  mean {task.fields[mean]}  {task.fields[rate]} evals/s"),
@@ -169,7 +176,7 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
     def report(s: GenerationStatus) -> None:
         stats["evals"] += s.evaluations
         rate = s.evaluations / s.seconds if s.seconds > 0 else 0.0
-        progress.update(task, completed=s.replicate * spec.ga.generations + s.generation + 1,
+        progress.update(task, completed=chosen.index(s.replicate) * spec.ga.generations + s.generation + 1,
                         rep=f"replicate {s.replicate + 1}/{s.replicates}", gen=f"{s.generation + 1}/{s.generations}",
                         best=f"{s.best:7.3f}", mean=f"{s.mean:7.3f}", rate=f"{rate:6.1f}")
         if not console.is_terminal and (s.generation % 10 == 0 or s.generation + 1 == s.generations):
@@ -178,7 +185,7 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool) -> None:
 
     try:
         with progress:
-            summaries = run_evolve(spec, run_dir, executor, report, resume=resume)
+            summaries = run_evolve(spec, run_dir, executor, report, resume=resume, only=only)
     except KeyboardInterrupt:
         _fail(f"interrupted; finished generations are saved. Continue with: bipedga resume {run_dir}", 130)
     finally:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import shutil
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -355,14 +355,22 @@ def prepare_run_dir(run_dir: Path, spec: Spec, overwrite: bool = False, resume: 
 
 
 def evolve(spec: Spec, run_dir: Path, executor: Executor,
-           progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False) -> list[ReplicateSummary]:
-    """Run every replicate into run_dir (prepared by `prepare_run_dir`) and write the overall best.h5.
+           progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False,
+           only: Sequence[int] | None = None) -> list[ReplicateSummary]:
+    """Run every replicate into run_dir (prepared by `prepare_run_dir`) and write the best.h5 of those run.
 
     With `resume`, complete replicates are kept and the others continue from their last complete generation.
+    `only` runs just those replicates (0-based, each below spec.run.replicates), bit for bit as the whole
+    run would: replicate r draws only from (seed, r, generation), so replicates can be spread over
+    machines or sessions (an array job) and their directories put side by side.
     """
     run_dir = Path(run_dir)
+    chosen = range(spec.run.replicates) if only is None else sorted(set(only))
+    for r in chosen:
+        if not 0 <= r < spec.run.replicates:
+            raise BipedgaError(f"replicate {r}: the spec has replicates 0-{spec.run.replicates - 1} (run.replicates {spec.run.replicates})")
     summaries = []
-    for r in range(spec.run.replicates):
+    for r in chosen:
         done = completed_replicate(spec, run_dir, r) if resume else None
         summaries.append(done or run_replicate(spec, r, replicate_dir(run_dir, r), executor, progress, resume=resume))
     write_run_best(run_dir, summaries)

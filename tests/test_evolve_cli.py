@@ -440,3 +440,21 @@ def test_help_on_every_command(bipedga_exe):
         res = run_cli(bipedga_exe, name, "--help")
         assert res.returncode == 0, f"{name} --help: {res.stderr}"
         assert "Usage" in res.stdout and name in res.stdout and "Traceback" not in res.stderr
+
+
+def test_one_replicate_alone_is_that_replicate_of_the_whole_run(runs, smoke, bipedga_exe, repo, tmp_path):
+    """--replicate 1 evolves replicate 1 bit for bit as the two-replicate run did, and nothing else."""
+    alone = tmp_path / "alone"
+    res = run_cli(bipedga_exe, "evolve", str(repo / "experiments" / "smoke.yaml"), "--out", str(alone), "--replicate", "1")
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert not (alone / "replicate-00").exists()
+    whole = store.read_evolution(runs[1] / "replicate-01" / "evolution.h5")
+    one = store.read_evolution(alone / "replicate-01" / "evolution.h5")
+    assert np.array_equal(whole.genomes, one.genomes) and np.array_equal(whole.fitness, one.fitness)
+    assert store.read_champion(alone / "best.h5").fitness == store.read_champion(runs[1] / "replicate-01" / "best.h5").fitness
+
+
+def test_a_replicate_outside_the_spec_is_refused_in_one_line(bipedga_exe, repo, tmp_path):
+    res = run_cli(bipedga_exe, "evolve", str(repo / "experiments" / "smoke.yaml"), "--out", str(tmp_path / "r"), "--replicate", "2")
+    assert res.returncode == 1 and not (tmp_path / "r").exists()
+    assert error_lines(res) == ["error: --replicate 2: the spec has replicates 0-1 (run.replicates 2)"]

@@ -316,14 +316,10 @@ def test_a_run_directory_with_a_sweep_point_name_still_resumes(tmp_path, bipedga
 
 
 COMMITTED_SPECS = sorted(p for p in (Path(__file__).resolve().parent.parent / "experiments").rglob("*.yaml")
-                         if "sweeps" not in p.parts)
-#: Named as its sweep point is (a display name, not an identifier): to be renamed, see docs/untrusted-input.md.
-SWEEP_POINT_NAMED = {"s37_decoupled_weight1_300.yaml"}
+                         if "sweeps" not in p.parts or "evolve" in p.parts)  # spec files, not sweep files
 
 
-@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.xfail(strict=True, reason="named like a sweep point"))
-                                  if p.name in SWEEP_POINT_NAMED else p for p in COMMITTED_SPECS],
-                         ids=[p.name for p in COMMITTED_SPECS])
+@pytest.mark.parametrize("path", COMMITTED_SPECS, ids=[p.name for p in COMMITTED_SPECS])
 def test_committed_experiments_pass_the_rules_for_spec_files(path):
     load_spec(path, origin="file")
 

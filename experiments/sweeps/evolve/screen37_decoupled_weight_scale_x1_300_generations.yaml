@@ -3,7 +3,7 @@
 # generation it is the sweep point (the same science and seed), so its champions of generation
 # 59 are the point's 60-generation result.
 #   bipedga evolve experiments/sweeps/evolve/screen37_decoupled_weight_scale_x1_300_generations.yaml --out runs/ext/dec_w1_300
-name: decoupled [network.weight_scale=1]
+name: decoupled_weight_scale_x1_300  # was "decoupled [network.weight_scale=1]" (its sweep point's display name); the name is outside the science hash
 controller: decoupled
 actuator: {max_torque: 75.0}
 network: {weight_scale: 1.0, position_input_scale: 0.001}
