@@ -1,21 +1,30 @@
 #!/usr/bin/env bash
 # Evolve the confirmatory arms (results/confirmatory/PROTOCOL.md) in the protocol's order, one
 # after another, each resumable: run it again after an interruption and it continues every arm
-# from its last complete generation (complete replicates are kept).
-#   studies/confirmatory/run.sh [RUNS_DIR] [BIPEDGA]
-# Run it from a checkout of the protocol's commit so that editing the working tree cannot touch
-# what the workers import mid-run.
+# from its last complete generation (complete replicates are kept). Only the replicates not yet
+# harvested into results/confirmatory/ARM/ are run (evolve --replicate K: bit for bit replicate K
+# of the whole run), so a lost run directory (a new machine) costs only its unharvested replicates.
+#   studies/confirmatory/run.sh [RUNS_DIR] [BIPEDGA] [HARVESTED]
+# Run it from a checkout of its own (not the working tree being edited), so that no edit can
+# touch what the workers import mid-run; any commit since the protocol's gives the same bits.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 RUNS=${1:-runs/confirmatory}
 BIPEDGA=${2:-.venv/bin/bipedga}
+HARVESTED=${3:-results/confirmatory}  # where finished replicates are committed (main's results/confirmatory)
 ARMS="c1_decoupled c1_global_sensing c2_decoupled_spin0 c2_global_sensing_paper_spin0
       c2_global_sensing_shipped_spin0 c4_fitness_waist c4_torque60 c4_mutate_crossover c4_body_table1_8ul"
 for arm in $ARMS; do
   spec=experiments/confirmatory/$arm.yaml
   out=$RUNS/$arm
-  if [ -f "$out/spec.yaml" ]; then mode=--resume; else mode=; fi
-  echo "$(date -u +%FT%TZ) start $arm $mode"
-  "$BIPEDGA" evolve "$spec" --out "$out" --workers 2 $mode || { echo "$(date -u +%FT%TZ) FAILED $arm"; exit 1; }
+  reps=$(sed -n 's/^  replicates: //p' "$spec")
+  missing=()
+  for ((r = 0; r < reps; r++)); do
+    [ -f "$HARVESTED/$arm/$(printf 'replicate-%02d' "$r")/best.h5" ] || missing+=(--replicate "$r")
+  done
+  [ ${#missing[@]} -eq 0 ] && { echo "$(date -u +%FT%TZ) $arm: every replicate harvested"; continue; }
+  mode=; [ -f "$out/spec.yaml" ] && mode=--resume
+  echo "$(date -u +%FT%TZ) start $arm $mode ${missing[*]}"
+  "$BIPEDGA" evolve "$spec" --out "$out" --workers 2 $mode "${missing[@]}" || { echo "$(date -u +%FT%TZ) FAILED $arm"; exit 1; }
   echo "$(date -u +%FT%TZ) done $arm"
 done
