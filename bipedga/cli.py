@@ -218,9 +218,10 @@ def sweep(
     """Evolve the spec at every point of a grid (same seeds everywhere), class each replicate's re-run champion,
     and write DIR/sweep.csv, sweep.md, sweep-replicates.csv and sweep.png."""
     from bipedga import sweep as sw
+    from bipedga import sweepfile
     from bipedga.executor import make_executor
 
-    plan = sw.load_sweep(sweep_path, sets, dict(workers=workers, executor=executor or ("dask" if scheduler else None),
+    plan = sweepfile.load_sweep(sweep_path, sets, dict(workers=workers, executor=executor or ("dask" if scheduler else None),
                                                 scheduler=scheduler), todays_defaults=todays_defaults)
     if plan.specs is None and not plan.pinned:  # what it runs moves with the defaults: say so, never silently
         console.print(f"[yellow]note:[/] {sweep_path} pins nothing (no pinned: base, no specs: folder): it runs under "

@@ -16,7 +16,7 @@ import pytest
 
 from bipedga import controller as ctl
 from bipedga.spec import Spec, parse_spec
-from bipedga.sweep import deep_update  # the sweep's own merge of nested spec fields
+from bipedga.sweepfile import deep_update  # the sweep's own merge of nested spec fields
 
 REPO = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent

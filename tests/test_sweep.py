@@ -22,7 +22,8 @@ from bipedga.analysis import MIN_STEPPER_ALTERNATIONS
 from bipedga.episode import STOP_REASONS, TRAJECTORY_FIELDS
 from bipedga.errors import BipedgaError
 from bipedga.spec import LEGACY_VALUES, Spec, dump_spec, load_spec, read_yaml_file, spec_from_text
-from bipedga.sweep import first_walker_generation, load_sweep, point_name
+from bipedga.sweep import first_walker_generation
+from bipedga.sweepfile import load_sweep, point_name
 
 TIMEOUT = 120
 

@@ -22,7 +22,7 @@ import yaml
 
 from bipedga.errors import BipedgaError
 from bipedga.spec import load_spec, spec_from_text
-from bipedga.sweep import load_sweep
+from bipedga.sweepfile import load_sweep
 
 TIMEOUT = 120
 
