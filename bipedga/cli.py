@@ -372,6 +372,43 @@ def compare(
 
 
 @app.command()
+def page(
+    dirs: list[Path] = typer.Argument(..., metavar="DIR...",
+                                      help="A run directory, a sweep directory, several run directories (compared), or a folder of runs (a study)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o",
+                                       help="The page, PAGE.html (default: DIR/page.html, or page.html in the common parent of several)."),
+    steps: Optional[int] = typer.Option(None, "--steps", "-n",
+                                        help="Steps to re-run each champion (default: the paper's 5000; a sweep's own rerun_steps)."),
+    video_steps: int = typer.Option(1250, "--video-steps", help="Steps of each champion's looping gait video (0: no videos)."),
+    video_size: str = typer.Option("320x240", "--video-size", help="Video WIDTHxHEIGHT in pixels (even numbers, at most 1280)."),
+    speed: float = typer.Option(2.0, "--speed", help="Video playback speed; 1 is real time."),
+    media: bool = typer.Option(False, "--media", help="Put the videos in PAGE_media/ beside the page instead of inside it."),
+    workers: int = typer.Option(2, "--workers", "-w", help="Worker processes filming the champions (0: this process)."),
+    cache: Optional[Path] = typer.Option(None, "--cache", help="Cache of videos and figures (default: $BIPEDGA_CACHE, else ~/.cache/bipedga)."),
+    max_mb: float = typer.Option(100.0, "--max-mb", help="Refuse to write a page (with its media) larger than this."),
+) -> None:
+    """One HTML page that opens from disk: report table, outcome classes, figures, each champion's gait video, provenance."""
+    from bipedga import page as pg
+
+    _check_count("--steps", steps, 1, "episode.steps")
+    _check_count("--video-steps", video_steps, 0, "episode.steps")
+    _check_count("--workers", workers, 0, "run.workers")
+    options = pg.PageOptions(steps, video_steps, *_size(video_size, "--video-size"), speed, media, workers, cache, max_mb)
+    progress = Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.0f}/{task.total:.0f}"),
+                        TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(), console=console, disable=not console.is_terminal)
+    task = progress.add_task("reading", total=1)
+
+    def report(s: pg.PageStatus) -> None:
+        progress.update(task, total=s.total, completed=s.done, description=s.what)
+        if s.line and not console.is_terminal:
+            console.print(s.line, highlight=False)
+
+    with progress:
+        result = pg.write_page(dirs, out, options, report)
+    console.print(pg.summary(result), highlight=False)
+
+
+@app.command()
 def robustness(
     champion: Path = typer.Argument(..., metavar="CHAMPION.h5", help="A champion file (best.h5)."),
     steps: int = typer.Option(5000, "--steps", "-n", help="Steps of each trial (the paper's re-run length)."),
@@ -420,11 +457,11 @@ def robustness(
     console.print(f"wrote {csv_path}\nwrote {png}", highlight=False)
 
 
-def _size(text: str) -> tuple[int, int]:
+def _size(text: str, option: str = "--size") -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise BipedgaError(f"--size must be WIDTHxHEIGHT, e.g. 640x480, got {text!r}") from None
+        raise BipedgaError(f"{option} must be WIDTHxHEIGHT, e.g. 640x480, got {text!r}") from None
     return w, h
 
 
