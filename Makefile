@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml setup.py bipedga/_loop.c
 
 install: $(STAMP)  ## create .venv and install bipedga with its test extras
 
-demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 80 generations), plot it, replay and film its champion
+demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 80 generations), plot it, replay and film its champion, make its page
 	$(BIN)/bipedga evolve experiments/quick.yaml --out runs/quick --overwrite
 	$(BIN)/bipedga plot runs/quick --out runs/quick/figures
 	@echo
@@ -22,6 +22,10 @@ demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 80 generations)
 	@echo "re-run for 5000 steps (2.5 times its evaluation) and filmed at twice real time:"
 	$(BIN)/bipedga replay runs/quick/best.h5 --steps 5000 --video runs/quick/walker.mp4 --speed 2 --size 480x360
 	@echo "Figures: runs/quick/figures/   Video: runs/quick/walker.mp4"
+	@echo
+	@echo "All of it on one page that opens from disk (report, figures, fitness curves, the champion's gait, provenance):"
+	$(BIN)/bipedga page runs/quick --out runs/quick/page.html
+	@echo "Page: $(CURDIR)/runs/quick/page.html"
 
 test: $(STAMP)  ## run the whole test suite
 	$(BIN)/python -m pytest -q
