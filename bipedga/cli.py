@@ -403,8 +403,11 @@ def page(
         if s.line and not console.is_terminal:
             console.print(s.line, highlight=False)
 
-    with progress:
-        result = pg.write_page(dirs, out, options, report)
+    try:
+        with progress:
+            result = pg.write_page(dirs, out, options, report)
+    except KeyboardInterrupt:
+        _fail("interrupted; the videos and figures made so far are cached, so the same command goes on from them", 130)
     console.print(pg.summary(result), highlight=False)
 
 

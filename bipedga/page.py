@@ -41,7 +41,7 @@ from bipedga import compare as cp
 from bipedga import sweep as sw
 from bipedga.errors import BipedgaError
 from bipedga.evolve import EXECUTION_FIELDS
-from bipedga.plots import FIGURES, OUTCOME_COLOURS, compare_figure, plot_run
+from bipedga.plots import DPI, FIGURES, OUTCOME_COLOURS, compare_figure, plot_run
 from bipedga.replay import ReplicateRun, VideoOptions, best_replicate, find_replicates, fmt, replay
 from bipedga.report import PAPER, PAPER_STEPS, RunReport, build_report, default_out, last_fitness
 from bipedga.spec import RunSpec, Spec, dump_spec, spec_from_text
@@ -599,9 +599,12 @@ def _sweep_context(the_plan: _Plan, sections: list[dict]) -> dict[str, Any]:
         cross = {"rows": rows_v, "cols": cols_v, "cells": [[grid.get((r, c)) for c in cols_v] for r in rows_v]}
     with tempfile.TemporaryDirectory(prefix="bipedga-page-") as tmp:
         figure = sw.write_figure(Path(tmp), manifest, outcomes).read_bytes()
+    # Shown at the size it was drawn for: a PNG at DPI pixels per inch, a screen at 96 (CSS px).
+    width = int.from_bytes(figure[16:20], "big") * 96 // DPI
     return {"dir": str(the_plan.sweep), "fields": fields, "rerun_steps": manifest["rerun_steps"],
             "header": [sw.RICH_HEADERS.get(h, h) for h in header[k:]], "table": table, "cross": cross, "missing": the_plan.missing,
-            "figure": _data_uri("image/png", figure), "replicates": sum(p["replicates"] for p in points)}
+            "figure": _data_uri("image/png", figure), "figure_width": width,
+            "replicates": sum(p["replicates"] for p in points)}
 
 
 def _comparison_context(conditions: list[cp.Condition], sections: list[dict], steps: int) -> dict[str, Any]:
