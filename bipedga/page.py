@@ -254,7 +254,8 @@ def render_video(champion: str, steps: int, width: int, height: int, speed: floa
         done = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-loglevel", "error", "-i", str(mp4), *VP9, str(webm)],
                               capture_output=True, text=True, check=False)
         if done.returncode != 0 or not webm.is_file():
-            raise BipedgaError(f"{champion}: cannot encode its video as WebM: {done.stderr.strip().splitlines()[-1:] or done.returncode}")
+            why = (done.stderr.strip().splitlines() or [f"ffmpeg exit code {done.returncode}"])[-1]
+            raise BipedgaError(f"{champion}: cannot encode its video as WebM: {why}")
         meta = {"frames": rep.frames, "steps": rep.result.steps, "asked": steps, "stop_reason": rep.result.stop_name,
                 "seconds": rep.result.steps * rep.spec.physics.time_step}
         Path(tmp, "film.json").write_text(json.dumps(meta))
