@@ -193,8 +193,8 @@ class RunSpec(_Section):
     seed: int = Field(0, ge=0, le=2**63 - 1, description="[U] Run seed; replicate r's generation g draws from a generator seeded by (seed, r, g).")
     replicates: int = Field(6, ge=1, le=1000, description="[P] Independent evolutionary runs (the paper ran 6).")
     workers: int = Field(2, ge=0, le=1024, description="[U] Worker processes for evaluations; 0 evaluates in the main process.")
-    executor: Literal["local", "dask"] = Field("local", description="[U] 'local': a pool of worker processes; 'dask': a dask.distributed cluster.")
-    scheduler: str | None = Field(None, description="[U] Address of a Dask scheduler (tcp://HOST:PORT); null starts a local cluster with `workers` workers.")
+    executor: Literal["local", "dask"] = Field("local", description="[U] 'local': a pool of worker processes; 'dask': a dask.distributed cluster. Set on the command line only (--executor); a file must leave it local.")
+    scheduler: str | None = Field(None, description="[U] Address of a Dask scheduler (tcp://HOST:PORT); null starts a local cluster with `workers` workers. Set on the command line only (--scheduler); a file must leave it null.")
     chunk_size: int = Field(2, ge=1, le=100_000, description="[U] Genomes sent to a worker in one hand-off; small, so that episodes of very different lengths (a fall at step 100, a walk of 2000) still balance over the workers. Results never depend on it.")
     recycle_after: int = Field(5000, ge=0, description="[U] Replace local workers after this many evaluations each, bounding any memory growth; 0 never.")
 

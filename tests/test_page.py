@@ -23,6 +23,7 @@ import pytest
 from bipedga import page as pg
 from bipedga.errors import BipedgaError
 from bipedga.executor import InlineExecutor
+from bipedga.sweepfile import load_sweep
 
 #: Test-sized videos: 60 steps at speed 2 and 20 frames/s is 5 frames of 160x120.
 SMALL = dict(video_steps=60, width=160, height=120, workers=0)
@@ -156,7 +157,7 @@ def sweep_dir(tmp_path_factory, repo) -> Path:
     from bipedga import sweep as sw
 
     out = tmp_path_factory.mktemp("sweep") / "tiny"
-    plan = sw.load_sweep(repo / "experiments/sweeps/tiny.yaml", execution={"workers": 0})
+    plan = load_sweep(repo / "experiments/sweeps/tiny_max_torque.yaml", execution={"workers": 0})
     sw.prepare_out_dir(plan, out, overwrite=False, resume=False)
     sw.run_sweep(plan, out, InlineExecutor())
     return out
