@@ -4,7 +4,7 @@ Tags in the descriptions follow docs/paper-parameters.md: [P] readable in the pa
 [L] from the same lab's code, [D] decoded from garbled glyphs, [U] unknown, chosen here.
 A description says what its field is; why a chosen default is what it is, with its evidence
 and date, is in docs/decisions.md (the description links to the entry). docs/spec.md is
-generated from these fields: `.venv/bin/python docs/gen_spec.py`.
+generated from these fields: `.venv/bin/python -m studies.spec_reference`.
 This module is the only one that imports YAML.
 """
 
@@ -476,7 +476,7 @@ def dump_spec(spec: Spec) -> str:
 
 
 def reference_table() -> str:
-    """Markdown table of every spec field with its default and description (docs/spec.md, made by docs/gen_spec.py)."""
+    """Markdown table of every spec field with its default and description (docs/spec.md, made by studies/spec_reference.py)."""
     import json
 
     def show(v: Any) -> str:

@@ -1,6 +1,6 @@
 """The documentation stays true to the code and inside the repository.
 
-- docs/spec.md is what docs/gen_spec.py writes from bipedga/spec.py (moved here from
+- docs/spec.md is what studies/spec_reference.py writes from bipedga/spec.py (moved here from
   tests/test_spec.py, where the README embedded the table);
 - every spec field's description is short, starts with its provenance tag, and its links to
   docs/ pages resolve;
@@ -12,7 +12,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import unicodedata
 from pathlib import Path
@@ -30,10 +29,9 @@ TAGS = ("[P] ", "[L] ", "[D] ", "[U] ")
 
 
 def _gen_spec():
-    spec = importlib.util.spec_from_file_location("gen_spec", DOCS / "gen_spec.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    from studies import spec_reference
+
+    return spec_reference
 
 
 def _fields() -> list[tuple[str, str]]:
@@ -84,10 +82,10 @@ def _documents() -> list[Path]:
 # --- the spec reference --------------------------------------------------------------------------
 
 def test_docs_spec_reference_is_generated_from_the_spec():
-    """docs/spec.md is docs/gen_spec.py's output, so the docs cannot drift from the model.
-    Regenerate with: .venv/bin/python docs/gen_spec.py"""
+    """docs/spec.md is studies/spec_reference.py's output, so the docs cannot drift from the model.
+    Regenerate with: .venv/bin/python -m studies.spec_reference"""
     text = (DOCS / "spec.md").read_text(encoding="utf-8")
-    assert text == _gen_spec().render(), "docs/spec.md is stale: run .venv/bin/python docs/gen_spec.py"
+    assert text == _gen_spec().render(), "docs/spec.md is stale: run .venv/bin/python -m studies.spec_reference"
 
 
 def test_docs_spec_reference_holds_every_row_of_reference_table():
