@@ -1,4 +1,4 @@
-name: global_sensing [network.heading_input=mirrored, network.position_input_scale=0.001]
+name: global_sensing_mirrored
 controller: global_sensing
 body:
   segment_length: 1.6
@@ -34,11 +34,14 @@ physics:
   gravity: 9.8
   friction: 1.0
   restitution: 0.0
+  spinning_friction: 0.0
   linear_damping: 0.04
   angular_damping: 0.04
   solver_iterations: 50
+  solver_residual_threshold: 1.0e-07
   merge_fixed_links: true
   cone_friction: true
+  constraint_solver: si
 episode:
   steps: 2000
   initial_command_steps: 10
@@ -47,6 +50,9 @@ episode:
   airborne_check_from: 10
   fitness: rearmost
   touch_tolerance: 0.001
+  sensor_noise: 0.0
+  sensor_noise_seed: 0
+  sensor_noise_redraw: false
 network:
   weight_scale: 3.0
   position_input_scale: 0.001

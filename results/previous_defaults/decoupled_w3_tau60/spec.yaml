@@ -1,4 +1,4 @@
-name: decoupled [physics.spinning_friction=0.2]
+name: decoupled_w3_tau60
 controller: decoupled
 body:
   segment_length: 1.6

@@ -1,4 +1,4 @@
-name: global_sensing [physics.spinning_friction=0.2]
+name: global_sensing_w3_tau60
 controller: global_sensing
 body:
   segment_length: 1.6
