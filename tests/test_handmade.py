@@ -118,7 +118,9 @@ def test_relabel_renames_a_run_without_touching_its_results(tmp_path):
     assert spec_from_text(after.spec_text).name == "renamed" and (run / "spec.yaml").read_text().startswith("name: renamed")
     assert spec_from_text(after.spec_text).science_hash() == spec_from_text(before.spec_text).science_hash()
     assert np.array_equal(after.genome, before.genome) and after.fitness == before.fitness
-    assert all(np.array_equal(after.trajectory[k], before.trajectory[k]) for k in before.trajectory)
+    # results/ keeps no trajectories (re-made on demand); a relabel must not add or drop one
+    assert (after.trajectory is None) == (before.trajectory is None)
+    assert all(np.array_equal(after.trajectory[k], before.trajectory[k]) for k in (before.trajectory or {}))
     (run / "replicate-01").mkdir()
     (run / "replicate-01" / "best.h5").write_bytes(b"not HDF5")
     spec_text = (run / "spec.yaml").read_text()
