@@ -85,8 +85,13 @@ def classify(path: Path) -> dict[str, object]:
     walker_a, a = _walks(spec, g, STEPS_A)
     gait = analysis.analyse(a.trajectory, a.stop_name)
     n_eval = min(EVALUATION_STEPS, a.steps)
-    former = check(_prefix(a.trajectory, n_eval), "completed" if a.steps >= EVALUATION_STEPS else a.stop_name,
-                   EVALUATION_STEPS)[0]
+    # The protocol's first definition: the walker test on the evaluation's 2000 steps alone.
+    former_2000 = check(_prefix(a.trajectory, n_eval), "completed" if a.steps >= EVALUATION_STEPS else a.stop_name,
+                        EVALUATION_STEPS)[0]
+    # Amendment 1 (PROTOCOL.md): a walker of re-run A, or a gait that twists off after the
+    # evaluation and passes the walker test over the steps before its twist.
+    twisted_late = a.stop_name == "twist" and a.steps > EVALUATION_STEPS
+    former = walker_a or (twisted_late and check(a.trajectory, "completed", a.steps)[0])
     yaw = np.asarray(a.trajectory["yaw"])
     pos = np.asarray(a.trajectory["waist_position"])
     forward = float(pos[-1, 0] - pos[0, 0])
@@ -102,7 +107,7 @@ def classify(path: Path) -> dict[str, object]:
         "champion": str(path), "controller": spec.controller.value, "seed": spec.run.seed,
         "replicate": champ.replicate, "generation": champ.generation, "fitness": champ.fitness,
         "walker_5000": walker_a, "bipedga_outcome": analysis.outcome(gait), "stop_5000": a.stop_name,
-        "steps_5000": a.steps, "distance_5000": forward, "gait_former": former,
+        "steps_5000": a.steps, "distance_5000": forward, "gait_former": former, "gait_former_2000": former_2000,
         "heading_error": float(np.max(np.abs(yaw - 0.0))),  # the start pose's yaw is 0
         "drift": abs(float(pos[-1, 1] - pos[0, 1])) / forward if forward > 0 else math.nan,
         "twisted_off": a.stop_name == "twist", "walker_20000": walker_b, "twins_walking": twins,

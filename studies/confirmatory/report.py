@@ -135,14 +135,15 @@ def report(root: Path) -> str:
              "replicates yet and decides nothing.", ""]
     lines += ["## The arms", "",
               "| arm | spec | replicates done | walkers (5000 steps) | lasting (20000) | robust (18+ of 20 twins) "
-              "| gait-formers | twisted off |",
+              "| gait-formers (amendment 1; first definition) | twisted off |",
               "|---|---|---|---|---|---|---|---|"]
     for k, (name, n) in ARMS.items():
         rs = rows[k]
         x = len(walkers[k])
         lines.append(f"| {k} | `{name}` | {len(rs)} of {n}{'' if done[k] else ' (interim)'} | {count(x, len(rs)) if rs else '-'} | "
                      f"{sum(bool(r['walker_20000']) for r in rs)} | {sum(r['twins_walking'] >= 18 for r in rs)} | "
-                     f"{sum(bool(r['gait_former']) for r in rs)} | {sum(bool(r['twisted_off']) for r in rs)} |")
+                     f"{sum(bool(r['gait_former']) for r in rs)}; {sum(bool(r.get('gait_former_2000')) for r in rs)} | "
+                     f"{sum(bool(r['twisted_off']) for r in rs)} |")
     lines += ["", "## The claims", "", "| claim | the paper | this study | verdict |", "|---|---|---|---|"]
     for k in (1, 2):
         rs, x = rows[k], len(walkers[k])
