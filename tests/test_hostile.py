@@ -4,9 +4,7 @@ one line naming the problem, no traceback, and nothing written; nothing legitima
 from __future__ import annotations
 
 import hashlib
-import os
 import shutil
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -17,25 +15,7 @@ import pytest
 
 from bipedga import episode, limits, store
 from bipedga.spec import load_spec, spec_from_text
-
-TIMEOUT = 120
-
-
-def run_cli(exe: Path, *args: object, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    env = dict(os.environ, COLUMNS="200", NO_COLOR="1")
-    return subprocess.run([str(exe), *map(str, args)], check=False, capture_output=True, text=True, timeout=TIMEOUT,
-                          cwd=cwd, env=env)
-
-
-def refused(res: subprocess.CompletedProcess, *words: object) -> str:
-    """Exit 1 after exactly one line, 'error: ...', holding every word, and no traceback."""
-    lines = [ln for ln in res.stderr.splitlines() if ln.strip() and not ln.startswith("pybullet build time:")]
-    assert res.returncode == 1, (res.returncode, res.stdout, res.stderr)
-    assert "Traceback" not in res.stderr + res.stdout, res.stderr
-    assert len(lines) == 1 and lines[0].startswith("error: "), res.stderr
-    for w in words:
-        assert str(w) in lines[0], (w, lines[0])
-    return lines[0]
+from tests.cli_checks import refused, run_cli  # the shared CLI runner and one-line refusal check
 
 
 def snapshot(root: Path) -> dict[str, tuple[str, int]]:
