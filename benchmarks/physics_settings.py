@@ -105,7 +105,7 @@ def timing(names: list[str], rounds: int, specs: dict[str, Spec] | None = None) 
     """us per step of each setting (SETTINGS names, or the given specs), median of alternating rounds."""
     world = World()
     specs = specs or {n: spec_for(n) for n in names}
-    genomes = bench_genomes(Spec())[:-1]  # the evolved full-episode genomes (not the stander)
+    genomes = bench_genomes(Spec())  # evolved genomes that run the whole episode
     logs = {n: logged_commands(specs[n], genomes) for n in names}
     per_round: dict[str, list[float]] = {n: [] for n in names}
     for r in range(rounds):
@@ -164,7 +164,7 @@ def main() -> None:
     t0 = time.perf_counter()
     us = timing(names, rounds)
     print(f"\n1. Bare physics (drive + stepSimulation), CPU us per step, median of {rounds} alternating rounds "
-          f"({len(TIMING_GAITS)} open-loop gaits + {len(bench_genomes(Spec())) - 1} logged evaluation(s), 2000 steps each):")
+          f"({len(TIMING_GAITS)} open-loop gaits + {len(bench_genomes(Spec()))} logged evaluation(s), 2000 steps each):")
     for name in names:
         print(f"   {name:24s} {us[name]:6.1f} us   vs previous {us[name] / us['previous']:.3f}")
 

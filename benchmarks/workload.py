@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -10,20 +9,36 @@ import numpy as np
 from bipedga import episode
 from bipedga.body import build_urdf, morphology_from_genes
 from bipedga.controller import split_genome
-from bipedga.handmade import standing
 from bipedga.sim import World
 from bipedga.spec import Spec
+from bipedga.store import read_champion
 
-HERE = Path(__file__).resolve().parent
-FULL_EPISODE = HERE / "full_episode_genomes.json"  # evolved champions (results/) that run all 2000 steps
+REPO = Path(__file__).resolve().parent.parent
+#: The committed runs whose champions the benchmarks time (results/, trajectory-free champion files).
+CHAMPION_RUNS = ("results/decoupled", "results/global_sensing")
 
 
-def bench_genomes(spec: Spec) -> list[np.ndarray]:
-    """Genomes that run the whole episode, so early stops do not flatter the figures."""
-    genomes = []
-    if FULL_EPISODE.is_file():
-        genomes = [np.array(g) for g in json.loads(FULL_EPISODE.read_text()).get(spec.controller.value, [])]
-    return genomes + [standing(spec.controller)]
+def bench_genomes(spec: Spec, count: int = 4) -> list[np.ndarray]:
+    """Up to `count` committed champions of the spec's controller that run the whole episode under `spec`.
+
+    A genome that falls early would time world building, not stepping (an earlier fixed list of genomes
+    did exactly that once the defaults changed: its one champion fell at step 12 and halved
+    episode/physics). So each champion is evaluated under `spec` and kept only if it completes.
+    """
+    found = []
+    for run in CHAMPION_RUNS:
+        for path in sorted((REPO / run).glob("replicate-*/best.h5")):
+            champ = read_champion(path, with_trajectory=False)
+            if champ.controller != spec.controller.value:
+                continue
+            if episode.evaluate(spec, champ.genome).steps == spec.episode.steps:
+                found.append(champ.genome)
+            if len(found) == count:
+                return found
+    if not found:
+        raise RuntimeError(f"no champion of {', '.join(CHAMPION_RUNS)} runs the whole {spec.episode.steps}-step episode "
+                           f"with the {spec.controller.value} controller under this spec; the benchmark needs one")
+    return found
 
 
 def logged_commands(spec: Spec, genomes: list[np.ndarray], world: World) -> list[tuple[np.ndarray, str, list[list[float]]]]:

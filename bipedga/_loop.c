@@ -8,10 +8,11 @@
  * or the GUI gets control after each step through a callback; neither costs a plain evaluation
  * anything.
  *
- * Bit for bit the Python loop it replaced (kept as the oracle in tests/loop_oracle.py), by construction:
+ * Bit for bit the Python loop it replaced (kept as the oracle in bipedga/reference.py), by construction:
  * - PyBullet: the same commands with the same arguments as pybullet.c's setJointMotorControlArray
  *   (VELOCITY_CONTROL: desired velocity, kd 1.0, maximum force), applyExternalForce, stepSimulation,
  *   getJointStates / getBasePositionAndOrientation / getLinkStates (b3RequestActualStateCommandInit,
+ *   its arrays read in place at the joints' q/u indices and the feet's link indices,
  *   no flags, which only copies state out) and getContactPoints(bodyA, bodyB).
  * - The network: reference.ordered_dot's sums in its order, and the C library's scalar tanh,
  *   which Network.step calls through math.tanh (no BLAS, no numpy SIMD tanh: both differ in
@@ -28,26 +29,6 @@
 
 /* ---- the parts of PyBullet's C API used here (PhysicsClientC_API.h, SharedMemoryPublic.h) ---- */
 typedef void *b3Handle; /* b3PhysicsClientHandle, b3SharedMemoryCommandHandle, b3SharedMemoryStatusHandle */
-
-struct b3JointSensorState {
-    double m_jointPosition;
-    double m_jointVelocity;
-    double m_jointForceTorque[6];
-    double m_jointMotorTorque;
-};
-
-struct b3LinkState {
-    double m_worldPosition[3]; /* centre of mass, what getLinkStates returns first */
-    double m_worldOrientation[4];
-    double m_localInertialPosition[3];
-    double m_localInertialOrientation[4];
-    double m_worldLinkFramePosition[3];
-    double m_worldLinkFrameOrientation[4];
-    double m_worldLinearVelocity[3];
-    double m_worldAngularVelocity[3];
-    double m_worldAABBMin[3];
-    double m_worldAABBMax[3];
-};
 
 struct b3ContactPointData {
     int m_contactFlags;
@@ -88,9 +69,8 @@ static struct {
     int (*set_max_force)(b3Handle, int, double);
     b3Handle (*step_init)(b3Handle);
     b3Handle (*state_init)(b3Handle, int);
-    int (*actual_state)(b3Handle, int *, int *, int *, const double **, const double **, const double **, const double **);
-    int (*joint_state)(b3Handle, b3Handle, int, struct b3JointSensorState *);
-    int (*link_state)(b3Handle, b3Handle, int, struct b3LinkState *);
+    int (*actual_state)(b3Handle, int *, int *, int *, int *, const double **, const double **, const double **,
+                        const double **, const double **, const double **, const double **, const double **);
     b3Handle (*contact_init)(b3Handle);
     void (*contact_body_a)(b3Handle, int);
     void (*contact_body_b)(b3Handle, int);
@@ -127,9 +107,7 @@ static PyObject *bind(PyObject *self, PyObject *args)
     SYM(set_max_force, "b3JointControlSetMaximumForce");
     SYM(step_init, "b3InitStepSimulationCommand");
     SYM(state_init, "b3RequestActualStateCommandInit");
-    SYM(actual_state, "b3GetStatusActualState");
-    SYM(joint_state, "b3GetJointState");
-    SYM(link_state, "b3GetLinkState");
+    SYM(actual_state, "b3GetStatusActualState2");
     SYM(contact_init, "b3InitRequestContactPointInformation");
     SYM(contact_body_a, "b3SetContactFilterBodyA");
     SYM(contact_body_b, "b3SetContactFilterBodyB");
@@ -169,7 +147,7 @@ enum { ARCH_LEGS, ARCH_GLOBAL, ARCH_BOTH_SIDES, ARCH_MONOLITHIC }; /* how inputs
 typedef struct {
     b3Handle sm;
     int body, ground;
-    int joints[6], dofs[6], feet[2];
+    int positions[6], dofs[6], feet[2]; /* the joints' indices in the state's q and u vectors; the feet's link indices */
     int need_feet;
     int feet_merged;    /* a merged leg: the foot's centre lies foot_offset along the link's z from its centre of mass */
     double foot_offset;
@@ -184,29 +162,34 @@ static int read_state(Robot *r)
     b3Handle status = api.submit(r->sm, api.state_init(r->sm, r->body));
     if (api.status_type(status) != CMD_ACTUAL_STATE_UPDATE_COMPLETED)
         return 0;
-    const double *q = NULL;
-    api.actual_state(status, NULL, NULL, NULL, NULL, &q, NULL, NULL);
+    /* The state's own arrays, read in place: b3GetJointState and b3GetLinkState would copy the same
+     * doubles out of them, but each joint's call first copies its b3JointInfo (two 1 kB name buffers)
+     * to find its q and u index, six times a step; the indices are fixed for the episode. */
+    int body, n_links, n_q, n_u;
+    const double *inertial, *q, *qdot, *reaction, *link_inertial, *motor, *links, *link_velocities;
+    api.actual_state(status, &body, &n_links, &n_q, &n_u, &inertial, &q, &qdot, &reaction, &link_inertial, &motor, &links,
+                     &link_velocities);
+    if (body != r->body || q == NULL || qdot == NULL || links == NULL)
+        return 0;
     for (int i = 0; i < 3; i++)
         r->pos[i] = q[i];
     for (int i = 0; i < 4; i++)
         r->orn[i] = q[3 + i];
-    struct b3JointSensorState js;
     for (int j = 0; j < 6; j++) {
-        if (!api.joint_state(r->sm, status, r->joints[j], &js))
+        if (r->positions[j] >= n_q || r->dofs[j] >= n_u)
             return 0;
-        r->angles[j] = js.m_jointPosition;
-        r->velocities[j] = js.m_jointVelocity;
+        r->angles[j] = q[r->positions[j]];
+        r->velocities[j] = qdot[r->dofs[j]];
     }
     if (r->need_feet) {
-        struct b3LinkState ls;
         for (int k = 0; k < 2; k++) {
-            if (!api.link_state(r->sm, status, r->feet[k], &ls))
+            if (r->feet[k] < 0 || r->feet[k] >= n_links)
                 return 0;
-            const double *p = ls.m_worldPosition; /* centre of mass, double; the link frame's are floats */
+            /* getLinkState's first two: the centre of mass, double (the link frame's are floats) */
+            const double *p = links + 7 * r->feet[k], *o = p + 3;
             double *f = r->feet_pos[k];
             if (r->feet_merged) {
                 /* sim.World.foot_positions: p + R(q) (0, 0, d), the same operations in the same order */
-                const double *o = ls.m_worldOrientation;
                 double x = o[0], y = o[1], z = o[2], w = o[3], d = r->foot_offset;
                 f[0] = p[0] + 2.0 * (x * z + w * y) * d;
                 f[1] = p[1] + 2.0 * (y * z - w * x) * d;
@@ -287,7 +270,7 @@ static Py_ssize_t buffer(PyObject *obj, Py_buffer *view, Py_ssize_t n, const cha
     return got;
 }
 
-/* run(client, body, ground, joints, dofs, feet, arch, n_nets, n_inputs, n_hidden, cross,
+/* run(client, body, ground, positions, dofs, feet, arch, n_nets, n_inputs, n_hidden, cross,
  *     w_hidden, w_output, initial_targets, initial_motor, sense_gain, sense_offset, motor_gain, motor_offset,
  *     kp, max_torque, min_z, max_yaw, n_steps, n_initial, airborne_from, need_feet,
  *     position_input_scale, touch_tolerance, feet_merged, foot_offset, time_step,
@@ -309,11 +292,11 @@ static PyObject *run(PyObject *self, PyObject *args)
     unsigned long long client;
     int body, ground, arch, n_nets, n_in, h, cross, n_steps, n_initial, airborne_from, need_feet, feet_merged, world_frame,
         mirrored_heading;
-    int joints[6], dofs[6], feet[2];
+    int positions[6], dofs[6], feet[2];
     PyObject *o_wh, *o_wo, *o_init, *o_motor0, *o_sg, *o_so, *o_mg, *o_mo, *o_rec, *o_noise, *o_push, *on_step;
     double kp, tau, min_z, max_yaw, pos_scale, touch_tol, foot_offset, dt;
     if (!PyArg_ParseTuple(args, "Kii(iiiiii)(iiiiii)(ii)iiiipOOOOOOOOddddiiipddpddOOOOip", &client, &body, &ground,
-                          &joints[0], &joints[1], &joints[2], &joints[3], &joints[4], &joints[5],
+                          &positions[0], &positions[1], &positions[2], &positions[3], &positions[4], &positions[5],
                           &dofs[0], &dofs[1], &dofs[2], &dofs[3], &dofs[4], &dofs[5], &feet[0], &feet[1],
                           &arch, &n_nets, &n_in, &h, &cross, &o_wh, &o_wo, &o_init, &o_motor0, &o_sg, &o_so, &o_mg, &o_mo,
                           &kp, &tau, &min_z, &max_yaw, &n_steps, &n_initial, &airborne_from, &need_feet,
@@ -361,7 +344,7 @@ static PyObject *run(PyObject *self, PyObject *args)
 
     Robot r = {.sm = (b3Handle)(uintptr_t)client, .body = body, .ground = ground, .need_feet = need_feet || rec != NULL,
                .touch_tolerance = touch_tol, .feet_merged = feet_merged, .foot_offset = foot_offset};
-    memcpy(r.joints, joints, sizeof joints);
+    memcpy(r.positions, positions, sizeof positions);
     memcpy(r.dofs, dofs, sizeof dofs);
     memcpy(r.feet, feet, sizeof feet);
     for (int k = 0; k < 2; k++)

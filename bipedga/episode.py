@@ -171,7 +171,7 @@ def evaluate(spec: Spec, genome: np.ndarray, record: bool = False, steps: int | 
             on_step(world, t, BodyState(np.array(angles), list(velocities), position, orientation, contact))
 
     steps_run, reason, x0, x_end, feet0, feet_end = native.run(loop, native.LoopArgs(
-        client=world.native_client(), body=world.robot, ground=world.ground, joints=tuple(world.joints),
+        client=world.native_client(), body=world.robot, ground=world.ground, positions=tuple(world.positions),
         dofs=tuple(world.dofs), feet=tuple(world.feet), input_layout=_INPUT_LAYOUT[arch.controller],
         n_nets=arch.n_nets, n_inputs=arch.n_inputs, n_hidden=arch.n_hidden, cross=arch.cross,
         w_hidden=net.w_hidden, w_output=net.w_output, initial_targets=initial_targets,

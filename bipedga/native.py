@@ -119,8 +119,8 @@ class LoopArgs:
     client: int  # b3PhysicsClientHandle (client_handle)
     body: int
     ground: int
-    joints: tuple[int, ...]  # the six joint indices, JOINT_NAMES order
-    dofs: tuple[int, ...]  # their velocity-vector indices
+    positions: tuple[int, ...]  # the six joints' position-vector (q) indices, JOINT_NAMES order
+    dofs: tuple[int, ...]  # their velocity-vector (u) indices
     feet: tuple[int, int]  # the links whose contacts with the ground are the touch sensors
     input_layout: int  # INPUT_LAYOUTS value: how the inputs are filled
     n_nets: int

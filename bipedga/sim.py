@@ -169,13 +169,15 @@ class World:
         pb.configureDebugVisualizer(pb.COV_ENABLE_TINY_RENDERER, int(visual_ground), physicsClientId=c)
         self.robot = pb.loadURDF(self._urdf_file(urdf_text), [0, 0, start_height(spec.body)], [0, 0, 0, 1],
                                  flags=flags, physicsClientId=c)
-        names, dofs = {}, {}
+        names, positions, dofs = {}, {}, {}
         for j in range(pb.getNumJoints(self.robot, physicsClientId=c)):
             info = pb.getJointInfo(self.robot, j, physicsClientId=c)
             names[info[1].decode()] = j
             names[info[12].decode()] = j  # child link name -> its index
+            positions[j] = info[3]  # position (q) index: where the actual state holds its angle
             dofs[j] = info[4]  # velocity (u) index: what the C API's motor commands address
         self.joints = [names[n] for n in JOINT_NAMES]
+        self.positions = [positions[j] for j in self.joints]
         self.dofs = [dofs[j] for j in self.joints]
         self.feet = [names[n] for n in FOOT_LINKS]
         # A merged leg (body.build_urdf(merge=True)) has no lower-leg link; its foot link starts at the knee.
