@@ -131,6 +131,19 @@ def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, recor
     return collect
 
 
+def new_genomes(previous: np.ndarray, genomes: np.ndarray) -> np.ndarray:
+    """Indices of the genomes of a generation that an evolution simulated: not in the previous generation
+    (its kept genomes keep their fitness), first copy only (a twin gets its twin's results); see
+    submit_population. For what a stored run cost, and what the next one will (benchmarks/throughput.py)."""
+    seen = {g.tobytes() for g in previous}
+    out = []
+    for i, g in enumerate(genomes):
+        if g.tobytes() not in seen:
+            seen.add(g.tobytes())
+            out.append(i)
+    return np.array(out, dtype=int)
+
+
 def _champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarray,
                    result: episode.EpisodeResult) -> store.Champion:
     return store.Champion(dump_spec(spec), spec.controller.value, spec.run.seed, replicate, generation,

@@ -7,7 +7,9 @@ For every arm directory under RUNS_DIR and every replicate whose evolution file 
   the re-run is checked against the stored fitness before the file is written);
 - `ARM/replicate-NN/generation-150.h5`, the champion of generation 150 (index 149), for arms
   that ran past it (arm 1's is the control of the reversal arms 6-9);
-- `ARM/replicate-NN/fitness.csv`, the best, mean and median fitness of every generation;
+- `ARM/replicate-NN/fitness.csv`, the best, mean and median fitness of every generation, and the
+  genomes it evaluated and the steps they ran (what the generation cost: benchmarks/throughput.py
+  predicts the paper's table from these);
 - `ARM/spec.yaml`, the arm's resolved spec as run.
 Unfinished replicates are left alone. Running it again rewrites what it wrote, identically.
 """
@@ -24,7 +26,7 @@ import numpy as np
 
 from bipedga import episode, store
 from bipedga.errors import BipedgaError
-from bipedga.evolve import replicate_dir
+from bipedga.evolve import new_genomes, replicate_dir
 from bipedga.spec import load_spec, spec_from_text
 
 CONTROL_GENERATION = 149  # 0-based: the 150th generation
@@ -67,10 +69,12 @@ def harvest_arm(run_dir: Path, out: Path) -> list[int]:
             store.write_champion(target / "generation-150.h5", champ)
         with open(target / "fitness.csv", "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["generation", "best", "mean", "median"])
+            w.writerow(["generation", "best", "mean", "median", "evaluated", "steps_simulated"])
             for g in range(evo.generations):
                 f = evo.fitness[g]
-                w.writerow([g, repr(float(evo.champion_fitness[g])), repr(float(np.mean(f))), repr(float(np.median(f)))])
+                new = np.arange(len(f)) if g == 0 else new_genomes(evo.genomes[g - 1], evo.genomes[g])
+                w.writerow([g, repr(float(evo.champion_fitness[g])), repr(float(np.mean(f))), repr(float(np.median(f))),
+                            len(new), int(evo.steps[g, new].sum())])
         done.append(r)
     return done
 
