@@ -21,14 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks.workload import REPO, bench_genomes, logged_commands
+from benchmarks.workload import REPO, bench_genomes, converged_generation, logged_commands
 from bipedga import episode, store
-from bipedga import ga as gam
 from bipedga import reference as loop_oracle  # the Python reference of the compiled step loop, timed as "python_loop"
-from bipedga.evolve import evaluate_population, evolve, new_genomes, prepare_run_dir, replicate_dir
+from bipedga.evolve import evolve, new_genomes, prepare_run_dir, replicate_dir
 from bipedga.executor import DaskExecutor, LocalExecutor
 from bipedga.sim import World
-from bipedga.spec import Spec, dump_spec, parse_spec, spec_from_text
+from bipedga.spec import Spec, dump_spec, parse_spec
 
 
 def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> dict[str, float]:
@@ -108,32 +107,32 @@ def evolve_evals_per_s(spec: Spec, executor) -> float:
         return sum(counted) / (time.perf_counter() - t0)
 
 
-def converged_run(directory: Path, spec: Spec, champion: np.ndarray, executor) -> Path:
-    """A run directory whose one stored generation stands in for a converged population: the champion and
-    population - 1 of its mutants (the GA's own mutation), evaluated, with the champion's file. Timed
-    evolutions resume it (`timed_generations`), so they run the real pipeline on the generations that
-    take nearly all of a paper-scale run's time, not on the first, short-lived random generations."""
-    rng = np.random.default_rng(14)
+def converged_run(directory: Path, spec: Spec) -> tuple[Path, Spec]:
+    """A run directory holding one generation: a real converged one (workload.converged_generation, the
+    spec's population best of it), with its stored fitness and its champion's file. Timed evolutions resume
+    it (`timed_generations`), so they run the real pipeline on the kind of generation that takes nearly
+    all of a paper-size run's time, not on the first, short-lived random generations. `spec` gives the
+    population, name, run and record settings; the science is the stored generation's. Returns the
+    directory and the spec to resume it with."""
+    run_spec, genomes, fitness, steps, reasons = converged_generation(spec.ga.population)
     n = spec.ga.population
-    genomes = np.concatenate([champion[None], gam.mutate(rng, np.tile(champion, (n - 1, 1)), spec.ga)])
-    res = evaluate_population(spec, genomes, executor)
     run_dir = directory / f"converged-{n}"
-    first = spec.with_overrides(ga={"generations": 1})
+    first = run_spec.with_overrides(name=spec.name, run=spec.run.model_dump(), record=spec.record.model_dump(),
+                                    ga={"generations": 1})
     prepare_run_dir(run_dir, first)
     rep = replicate_dir(run_dir, 0)
     rep.mkdir()
     attrs = {"spec": dump_spec(first), "spec_hash": first.science_hash(), "seed": first.run.seed, "replicate": 0,
              "controller": first.controller.value}
     writer = store.EvolutionWriter.create(rep / "evolution.h5", attrs, n, genomes.shape[1])
-    best = int(gam.rank(res[:, 0])[0])
-    writer.append(0, genomes, res[:, 0], res[:, 1].astype(np.int32), res[:, 2].astype(np.int8), best, None)
+    writer.append(0, genomes, fitness, steps.astype(np.int32), reasons.astype(np.int8), 0, None)
     writer.set_status("complete")
     writer.close()
-    result = episode.record_champion(first, genomes[best])
+    result = episode.record_champion(first, genomes[0])
     store.write_champion(rep / "best.h5", store.Champion(dump_spec(first), first.controller.value, first.run.seed, 0, 0,
-                                                         result.fitness, result.steps, result.stop_reason, genomes[best],
+                                                         result.fitness, result.steps, result.stop_reason, genomes[0],
                                                          None))
-    return run_dir
+    return run_dir, first
 
 
 def timed_generations(spec: Spec, template: Path, executor, generations: int) -> dict[str, float]:
@@ -174,6 +173,30 @@ def projected_speedups(generation_s: float, serial_s: float, longest_episode_s: 
     out["projection_limit"] = (f"at {n} workers a generation would take {total:.2f} s: {serial_s:.2f} s serial, "
                                f"{max(parallel / n, longest_episode_s):.2f} s set by {bound}")
     return out
+
+
+def _steps_per_s_from(spec: Spec, genomes: list[np.ndarray], start_at: float, seconds: float) -> float:
+    """Episode steps per second of this process over `seconds` from wall time `start_at` (a worker task)."""
+    while time.time() < start_at:
+        time.sleep(0.005)
+    t0, n = time.perf_counter(), 0
+    while time.perf_counter() - t0 < seconds:
+        for g in genomes:
+            n += episode.evaluate(spec, g).steps
+    return n / (time.perf_counter() - t0)
+
+
+def parallel_capacity(spec: Spec, genomes: list[np.ndarray], executors: dict, rounds: int, seconds: float) -> float:
+    """What this machine gives two CPU-bound processes at once: the episode loop in two worker processes
+    started together, over the same loop in one alone just before, median over rounds. The ceiling of any
+    2-worker speed-up here (2.0 on two whole cores; a VM's vCPUs can give less, and it drifts)."""
+    out = []
+    for _ in range(rounds):
+        alone = executors[1].map(_steps_per_s_from, [(spec, genomes, time.time() + 0.2, seconds)])[0]
+        start = time.time() + 0.2
+        pair = executors[2].map(_steps_per_s_from, [(spec, genomes, start, seconds)] * 2)
+        out.append(sum(pair) / alone)
+    return float(np.median(out))
 
 
 def _rss_worker(spec: Spec, genome: np.ndarray, marks: list[int]) -> list[float]:
@@ -241,13 +264,12 @@ def paper_table_hours(generation_s_2_workers: float, steps_per_generation: float
         hours = conditions x replicates x mean over the run's replicates of sum over its generations of
                 (serial s + that generation's simulated steps x wall s per step) / 3600
 
-    The wall time per simulated step at 2 workers comes from a whole generation measured here
-    (timed_generations on converged_run's stand-in: hand-offs, evaluations, HDF5, champion files), less
-    its serial part; the steps each generation simulates come from a real converged run of the paper's
-    size (`run_dir`, or by default the committed confirmatory arm 1), generation 0 included: the
-    stand-in's mutants of one champion run far longer episodes than a converged population's offspring
-    (3x as many steps per generation, measured), so it gives the cost of a step, not of a generation.
-    Without either run, the stand-in's generation is taken as the generation, and the source says so.
+    The wall time per simulated step at 2 workers comes from whole generations measured here
+    (timed_generations, resumed from the stored real converged generation: hand-offs, evaluations, HDF5,
+    champion files), less their serial part; the steps each generation simulates come from a converged
+    run of the paper's size (`run_dir`, or by default the committed confirmatory arm 1, whose fitness.csv
+    tables record them), generation 0 and the short-lived early generations included.
+    Without either run, the measured generation is taken as every generation, and the source says so.
     """
     reps, where = _reference_steps(run_dir)
     per_step = max(generation_s_2_workers - serial_s, 0.0) / steps_per_generation
@@ -258,7 +280,7 @@ def paper_table_hours(generation_s_2_workers: float, steps_per_generation: float
         steps = float(np.mean([np.mean(rep) for rep in reps]))
     else:
         replicate_s = t["generations"] * generation_s_2_workers
-        source = "stand-in converged population only (no converged run found): likely high"
+        source = "the measured converged generation as every generation (no converged run found): high"
         steps = steps_per_generation
     hours = t["conditions"] * t["replicates"] * replicate_s / 3600
     return {"paper_table_hours": hours, "paper_table_replicate_minutes": replicate_s / 60,
@@ -286,7 +308,7 @@ def main() -> None:
     step_time_2000 = 2000 / ep_rate
 
     # Two evolutions through each executor, at the paper's population:
-    # - converged: generations bred from a stand-in converged population (converged_run), the kind that
+    # - converged: three generations resumed from a real converged one (converged_run), the kind that
     #   takes nearly all of a 300-generation run's time; its figures are the targets and the projection's;
     # - first generations: four from random genomes, whose episodes fall within tens of steps, so hand-offs,
     #   GA and HDF5 weigh most there (the figures kept from earlier benchmarks, *_first_generations).
@@ -294,18 +316,21 @@ def main() -> None:
     # varies by several per cent on its own). The Dask cluster lives only for its own timing: idle, its
     # scheduler, nannies and workers still wake several times a second, which slows a local pool beside it.
     population = 40 if q else 200
-    base = parse_spec({"name": "bench", "ga": {"population": population, "generations": 2 if q else 4},
-                       "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
+    bench = parse_spec({"name": "bench", "ga": {"population": population, "generations": 2 if q else 4},
+                        "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
     executors = {1: LocalExecutor(1), 2: LocalExecutor(2)}
     for key, ex in executors.items():  # start the workers outside the timing
-        ex.map(episode.evaluate_chunk, [(base, np.zeros((0, 60)))] * key)
+        ex.map(episode.evaluate_chunk, [(bench, np.zeros((0, 60)))] * key)
     keys = [1, 2] + ([] if args.no_dask else ["dask"])
     converged: dict = {k: [] for k in keys}
     first: dict = {k: [] for k in keys}
-    generations = 1 if q else 2
+    generations = 1  # the same one generation each time: pairs a few seconds apart, many of them (below)
     with tempfile.TemporaryDirectory() as tmp:
-        template = converged_run(Path(tmp), base, genomes[0], executors[2])
-        for r in range(1 if q else 5):
+        template, base = converged_run(Path(tmp), bench)
+        # This host's speed drifts by 10-20 % over tens of seconds (two episode loops side by side once ran
+        # faster each than one alone a minute later), so the converged figures are nine rounds of one
+        # generation per executor, back to back, and their ratios medians of those adjacent pairs.
+        for r in range(1 if q else 9):
             for key in list(converged):
                 if key == "dask":
                     try:
@@ -314,26 +339,31 @@ def main() -> None:
                         print(f"dask: not measured ({exc})", file=sys.stderr)
                         del converged["dask"], first["dask"]
                         continue
-                    ex.map(episode.evaluate_chunk, [(base, np.zeros((0, 60)))] * 2)
+                    ex.map(episode.evaluate_chunk, [(bench, np.zeros((0, 60)))] * 2)
                 else:
                     ex = executors[key]
                 spec_k = base.with_overrides(run={"workers": 2 if key == "dask" else key,
                                                   "executor": "dask" if key == "dask" else "local"})
-                if r < (1 if q else 3):
-                    converged[key].append(timed_generations(spec_k, template, ex, generations))
-                first[key].append(evolve_evals_per_s(spec_k, ex))
+                converged[key].append(timed_generations(spec_k, template, ex, generations))
+                if r < (1 if q else 5):
+                    first[key].append(evolve_evals_per_s(spec_k.with_overrides(ga={"generations": bench.ga.generations}), ex))
                 if key == "dask":
                     ex.close()
         # The serial share at a larger population: one converged generation of 800 on one worker.
         larger = None
         if not q:
-            big = base.with_overrides(ga={"population": 800})
-            larger = timed_generations(big, converged_run(Path(tmp), big, genomes[0], executors[2]), executors[1], 1)
+            big_template, big = converged_run(Path(tmp), bench.with_overrides(ga={"population": 800}))
+            larger = timed_generations(big, big_template, executors[1], 1)
+    capacity = parallel_capacity(spec, genomes, executors, 1 if q else 5, 1.0 if q else 4.0)
     for ex in executors.values():
         ex.close()
     physics_new, physics_old = physics_vs_previous_defaults(3 if q else 9)
 
     rate = {k: _median(v, "evals_per_s") for k, v in converged.items()}
+    # The ratios pair the executors within each round (the same generations, minutes apart at most), so a
+    # machine that slows for a while moves both sides of a ratio; each is the median of its rounds' pairs.
+    paired = {k: float(np.median([a["wall_s"] / b["wall_s"] for a, b in zip(converged[k[0]], converged[k[1]])]))
+              for k in [(1, 2)] + ([(2, "dask")] if "dask" in converged else [])}
     rate_first = {k: float(np.median(v)) for k, v in first.items()}
     generation_s_1 = _median(converged[1], "wall_s")
     serial_s = _median(converged[1], "main_cpu_s")
@@ -358,8 +388,10 @@ def main() -> None:
         "rss_mb_after_200": rss[0],
         "rss_mb_after_2000": rss[1],
         "episode_vs_physics": loops["episode_vs_physics"],
-        "speedup_2_workers": rate[2] / rate[1],
-        "dask_vs_local": (rate["dask"] / rate[2]) if "dask" in rate else None,
+        "speedup_2_workers": paired[(1, 2)],
+        "parallel_capacity_2_processes": capacity,
+        "speedup_2_workers_vs_capacity": paired[(1, 2)] / capacity,
+        "dask_vs_local": paired.get((2, "dask")),
         "evolve_evals_per_s_1_worker_first_generations": rate_first[1],
         "evolve_evals_per_s_2_workers_first_generations": rate_first[2],
         "evolve_evals_per_s_dask_first_generations": rate_first.get("dask"),
@@ -398,6 +430,8 @@ def main() -> None:
              f"episode/physics {result['episode_vs_physics']:.3f} (target >= 0.90)"),
             ("evolve evals/s, 1 worker (converged)", rate[1], ""),
             ("evolve evals/s, 2 workers (converged)", rate[2], f"speed-up {result['speedup_2_workers']:.2f}x (target >= 1.85)"),
+            ("two processes at once / one (this machine)", capacity,
+             f"2-worker speed-up / that capacity {result['speedup_2_workers_vs_capacity']:.3f}"),
             ("evolve evals/s, Dask local cluster (2)", rate.get("dask", float("nan")),
              f"Dask/local {dask:.3f} (target >= 0.85)" if dask else "not measured"),
             ("evolve evals/s, 2 workers (first generations)", rate_first[2],

@@ -65,3 +65,53 @@ def logged_commands(spec: Spec, genomes: list[np.ndarray], world: World) -> list
             commands.append(v.tolist())
         out.append((genome, urdf, commands))
     return out
+
+
+#: A real converged generation the evolution benchmark resumes from: the last generation of the
+#: confirmatory study's arm 1, replicate 0 (the shipped decoupled spec, population 200, generation 300),
+#: written by `python -m benchmarks.workload EVOLUTION_FILE` (96 kB of genomes, their fitness, steps, stops).
+CONVERGED = Path(__file__).resolve().parent / "converged_generation.npz"
+CONVERGED_SPEC = REPO / "results" / "confirmatory" / "c1_decoupled" / "spec.yaml"
+
+
+def converged_generation(population: int) -> tuple[Spec, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(spec, genomes, fitness, steps, stop reasons) of CONVERGED under the spec it ran, at `population`:
+    its best in rank order when smaller than its own 200, repeated whole when larger (a population of
+    copies, which breeds like one: only for measuring how the serial work grows with the population).
+    Its champion is re-run first, so a stored generation that today's code no longer scores the same
+    is refused instead of timed."""
+    from bipedga import ga
+    from bipedga.spec import load_spec
+
+    spec = load_spec(CONVERGED_SPEC)
+    data = np.load(CONVERGED)
+    if str(data["spec_hash"]) != spec.science_hash():
+        raise RuntimeError(f"{CONVERGED} was stored under spec {data['spec_hash']}, {CONVERGED_SPEC} is {spec.science_hash()}")
+    order = np.resize(ga.rank(data["fitness"]), population)
+    genomes, fitness, steps, reasons = (data[k][order] for k in ("genomes", "fitness", "steps", "stop_reason"))
+    r = episode.evaluate(spec, genomes[0])
+    if (r.fitness, r.steps) != (float(fitness[0]), int(steps[0])):
+        raise RuntimeError(f"{CONVERGED}: its champion now gives {r.fitness!r} ul in {r.steps} steps, stored "
+                           f"{float(fitness[0])!r} in {int(steps[0])}; rewrite it from a run of today's code")
+    spec = spec.with_overrides(ga={"population": population})
+    return spec, genomes, fitness, steps, reasons
+
+
+def main() -> None:
+    import argparse
+
+    from bipedga import store
+
+    ap = argparse.ArgumentParser(description="Store a run's last generation as the benchmark's converged generation.")
+    ap.add_argument("evolution", type=Path, help="a complete replicate's evolution.h5")
+    args = ap.parse_args()
+    ev = store.read_evolution(args.evolution)
+    g = ev.generations - 1
+    np.savez_compressed(CONVERGED, genomes=ev.genomes[g], fitness=ev.fitness[g], steps=ev.steps[g],
+                        stop_reason=ev.stop_reason[g], spec_hash=np.array(str(ev.attrs["spec_hash"])),
+                        source=np.array(f"{args.evolution}, generation {g}"))
+    print(f"{CONVERGED}: generation {g} of {args.evolution}")
+
+
+if __name__ == "__main__":
+    main()

@@ -73,6 +73,17 @@ def _record_packed(spec: Spec, genome: np.ndarray) -> episode.EpisodeResult:
     return _packed(episode.record_champion(spec, genome))
 
 
+def chunk_bounds(n: int, chunk_size: int, workers: int) -> tuple[list[int], list[int]]:
+    """Where the hand-offs of `n` genomes start and end: chunk_size genomes each, except the last
+    2 x workers genomes, sent one each. A generation ends with its last evaluation, so the tail is
+    cut fine: a worker that frees up near the end takes one more genome, not a chunk, and the others
+    wait at most one episode (the genomes are sent longest-guessed first). Results never depend on it."""
+    tail = min(n, 2 * max(1, workers)) if chunk_size > 1 else 0
+    starts = list(range(0, n - tail, chunk_size)) + list(range(n - tail, n))
+    ends = [min(i + chunk_size, n - tail) for i in starts[: len(starts) - tail]] + [i + 1 for i in range(n - tail, n)]
+    return starts, ends
+
+
 def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, record_above: float | None,
                       expected_steps: np.ndarray | None = None,
                       known: dict[bytes, tuple[float, int, int]] | None = None) -> Callable[[], Evaluated]:
@@ -110,12 +121,11 @@ def submit_population(spec: Spec, genomes: np.ndarray, executor: Executor, recor
         return lambda: (fill(np.zeros((0, 3))), {}, 0)
     order = todo if expected_steps is None else todo[np.argsort(-np.asarray(expected_steps)[todo], kind="stable")]
     sent = genomes[order]
-    n = spec.run.chunk_size
-    starts = range(0, len(sent), n)
+    starts, ends = chunk_bounds(len(sent), spec.run.chunk_size, spec.run.workers)
     if record_above is None:
-        pending = executor.submit(episode.evaluate_chunk, [(spec, sent[i : i + n]) for i in starts])
+        pending = executor.submit(episode.evaluate_chunk, [(spec, sent[i:j]) for i, j in zip(starts, ends)])
     else:
-        pending = executor.submit(_evaluate_chunk_packed, [(spec, sent[i : i + n], record_above) for i in starts])
+        pending = executor.submit(_evaluate_chunk_packed, [(spec, sent[i:j], record_above) for i, j in zip(starts, ends)])
 
     def collect() -> Evaluated:
         chunks = pending.result()

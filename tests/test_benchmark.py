@@ -26,7 +26,7 @@ def test_quick_benchmark_reports_every_figure_consistently(repo):
     ratios = ["episode_vs_physics", "speedup_2_workers", "speedup_2_workers_first_generations", "setup_fraction",
               "rss_growth_mb", "read_floor_vs_physics", "python_loop_vs_physics", "physics_vs_previous_defaults",
               "serial_share", "projected_speedup_8_workers", "projected_speedup_32_workers",
-              "projected_speedup_128_workers"]
+              "projected_speedup_128_workers", "parallel_capacity_2_processes", "speedup_2_workers_vs_capacity"]
     for key in rates + ratios:
         assert isinstance(out[key], float) and math.isfinite(out[key]), key
     for key in rates:
@@ -35,10 +35,12 @@ def test_quick_benchmark_reports_every_figure_consistently(repo):
     assert out["dask_vs_local_first_generations"] is None
     # The rate ratios are those of the figures beside them, not measured separately; the loop ratios are
     # medians of same-genome pairs, so they lie within what the medians allow but need not equal their quotient.
-    assert out["speedup_2_workers"] == out["evolve_evals_per_s_2_workers"] / out["evolve_evals_per_s_1_worker"]
+    assert 0 < out["speedup_2_workers"] < 10  # a median of paired rounds (one round with --quick: their quotient)
+    assert out["speedup_2_workers"] == pytest.approx(out["evolve_evals_per_s_2_workers"] / out["evolve_evals_per_s_1_worker"])
     assert out["speedup_2_workers_first_generations"] == (out["evolve_evals_per_s_2_workers_first_generations"]
                                                           / out["evolve_evals_per_s_1_worker_first_generations"])
     assert out["rss_growth_mb"] == out["rss_mb_after_2000"] - out["rss_mb_after_200"]
+    assert out["speedup_2_workers_vs_capacity"] == out["speedup_2_workers"] / out["parallel_capacity_2_processes"]
     assert 0 < out["episode_vs_physics"] < 10 and 0 < out["read_floor_vs_physics"] < 10
     assert out["compiled_loop"] is True  # every episode runs the compiled loop
     assert out["physics_vs_previous_defaults"] == out["physics_us_per_step"] / out["physics_previous_defaults_us_per_step"]
@@ -51,7 +53,7 @@ def test_quick_benchmark_reports_every_figure_consistently(repo):
     assert out["projected_speedup_8_workers"] <= out["projected_speedup_32_workers"] <= out["projected_speedup_128_workers"]
     assert "128 workers" in out["projection_limit"]
     # The paper's table: 2 conditions x 6 replicates of a replicate of the committed paper-size run at the measured cost.
-    assert out["paper_table_hours"] == 2 * 6 * out["paper_table_replicate_minutes"] * 60 / 3600
+    assert out["paper_table_hours"] == pytest.approx(2 * 6 * out["paper_table_replicate_minutes"] / 60)
     assert "converged run results/confirmatory/c1_decoupled" in out["paper_table_source"]
     assert out["setup_fraction"] == out["setup_s_per_eval"] / (2000 / out["episode_steps_per_s"])
     assert out["genomes"] >= 1  # committed champions that run the whole episode were found

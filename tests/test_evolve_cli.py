@@ -21,7 +21,7 @@ import typer.main
 import bipedga
 from bipedga import episode, store
 from bipedga.cli import app
-from bipedga.evolve import evaluate_population, evolve, generation_world, prepare_run_dir, submit_population
+from bipedga.evolve import chunk_bounds, evaluate_population, evolve, generation_world, prepare_run_dir, submit_population
 from bipedga.executor import InlineExecutor, LocalExecutor
 from bipedga.spec import load_spec, spec_from_text
 
@@ -298,8 +298,21 @@ def test_copies_of_evaluated_genomes_are_not_evaluated_again(make_spec, random_g
     threshold = -1e9  # every evaluated genome is recorded, copies are not
     res, recorded, n = submit_population(spec, genomes, ex, threshold, np.arange(7.0), known)()
     assert np.array_equal(res, episode.evaluate_chunk(spec, genomes))
-    assert n == 3 and ex.calls.count("_evaluate_chunk_packed") == 2  # 3 genomes in chunks of 2
+    assert n == 3 and ex.calls.count("_evaluate_chunk_packed") == len(chunk_bounds(3, 2, spec.run.workers)[0])
     assert sorted(recorded) == [0, 2, 5]  # first occurrences only
+
+
+def test_hand_offs_cover_every_genome_once_and_end_one_genome_each():
+    """chunk_size genomes per hand-off, the last 2 x workers one each (a generation ends evenly)."""
+    for n in range(0, 60):
+        for size in (1, 2, 3, 7):
+            for workers in (0, 1, 2, 8):
+                starts, ends = chunk_bounds(n, size, workers)
+                assert [i for a, b in zip(starts, ends) for i in range(a, b)] == list(range(n))
+                assert all(1 <= b - a <= size for a, b in zip(starts, ends))
+                tail = min(n, 2 * max(1, workers)) if size > 1 else 0
+                assert all(b - a == 1 for a, b in list(zip(starts, ends))[len(starts) - tail:])
+    assert list(zip(*chunk_bounds(9, 2, 2))) == [(0, 2), (2, 4), (4, 5), (5, 6), (6, 7), (7, 8), (8, 9)]
 
 
 def test_inline_executor_gives_the_same_population_results(make_spec, random_genome):
