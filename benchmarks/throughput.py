@@ -24,10 +24,10 @@ import numpy as np
 from benchmarks.workload import REPO, bench_genomes, converged_generation, logged_commands
 from bipedga import episode, store
 from bipedga import reference as loop_oracle  # the Python reference of the compiled step loop, timed as "python_loop"
-from bipedga.evolve import evolve, new_genomes, prepare_run_dir, replicate_dir
+from bipedga.evolve import champion_file, evolution_attrs, evolve, prepare_run_dir, replicate_dir, simulated_per_generation
 from bipedga.executor import DaskExecutor, LocalExecutor
 from bipedga.sim import World
-from bipedga.spec import Spec, dump_spec, parse_spec
+from bipedga.spec import Spec, parse_spec
 
 
 def physics_and_episode_steps_per_s(spec: Spec, genomes: list[np.ndarray], repeats: int) -> dict[str, float]:
@@ -122,16 +122,11 @@ def converged_run(directory: Path, spec: Spec) -> tuple[Path, Spec]:
     prepare_run_dir(run_dir, first)
     rep = replicate_dir(run_dir, 0)
     rep.mkdir()
-    attrs = {"spec": dump_spec(first), "spec_hash": first.science_hash(), "seed": first.run.seed, "replicate": 0,
-             "controller": first.controller.value}
-    writer = store.EvolutionWriter.create(rep / "evolution.h5", attrs, n, genomes.shape[1])
+    writer = store.EvolutionWriter.create(rep / "evolution.h5", evolution_attrs(first, 0), n, genomes.shape[1])
     writer.append(0, genomes, fitness, steps.astype(np.int32), reasons.astype(np.int8), 0, None)
     writer.set_status("complete")
     writer.close()
-    result = episode.record_champion(first, genomes[0])
-    store.write_champion(rep / "best.h5", store.Champion(dump_spec(first), first.controller.value, first.run.seed, 0, 0,
-                                                         result.fitness, result.steps, result.stop_reason, genomes[0],
-                                                         None))
+    store.write_champion(rep / "best.h5", champion_file(first, 0, 0, genomes[0], episode.evaluate(first, genomes[0])))
     return run_dir, first
 
 
@@ -166,12 +161,11 @@ def projected_speedups(generation_s: float, serial_s: float, longest_episode_s: 
     parallel = max(generation_s - serial_s, 0.0)
     out: dict[str, object] = {}
     for n in workers:
-        out[f"projected_speedup_{n}_workers"] = generation_s / (serial_s + max(parallel / n, longest_episode_s))
-    n = workers[-1]
-    bound = "the longest episode" if longest_episode_s >= parallel / n else "the evaluations shared out"
-    total = serial_s + max(parallel / n, longest_episode_s)
-    out["projection_limit"] = (f"at {n} workers a generation would take {total:.2f} s: {serial_s:.2f} s serial, "
-                               f"{max(parallel / n, longest_episode_s):.2f} s set by {bound}")
+        waited = max(parallel / n, longest_episode_s)
+        out[f"projected_speedup_{n}_workers"] = generation_s / (serial_s + waited)
+    bound = "the longest episode" if waited == longest_episode_s else "the evaluations shared out"
+    out["projection_limit"] = (f"at {n} workers a generation would take {serial_s + waited:.2f} s: {serial_s:.2f} s serial, "
+                               f"{waited:.2f} s set by {bound}")
     return out
 
 
@@ -226,13 +220,8 @@ def physics_vs_previous_defaults(rounds: int) -> tuple[float, float]:
 
 
 def _steps_per_generation(evolution_file: Path, first: int = 0) -> list[float]:
-    """Steps simulated in each generation of a stored run from `first` on (evolve.new_genomes: what it evaluated)."""
-    ev = store.read_evolution(evolution_file)
-    out = []
-    for g in range(first, ev.generations):
-        new = np.arange(ev.genomes.shape[1]) if g == 0 else new_genomes(ev.genomes[g - 1], ev.genomes[g])
-        out.append(float(ev.steps[g, new].sum()))
-    return out
+    """Steps simulated in each generation of a stored run from `first` on (evolve.simulated_per_generation)."""
+    return [float(steps) for _, steps in simulated_per_generation(store.read_evolution(evolution_file))[first:]]
 
 
 #: The paper-size run whose cost the table is predicted from by default: the confirmatory study's arm 1

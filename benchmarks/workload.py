@@ -69,7 +69,7 @@ def logged_commands(spec: Spec, genomes: list[np.ndarray], world: World) -> list
 
 #: A real converged generation the evolution benchmark resumes from: the last generation of the
 #: confirmatory study's arm 1, replicate 0 (the shipped decoupled spec, population 200, generation 300),
-#: written by `python -m benchmarks.workload EVOLUTION_FILE` (96 kB of genomes, their fitness, steps, stops).
+#: written by `python -m benchmarks.workload EVOLUTION_FILE` (4 kB compressed: a converged generation is mostly copies).
 CONVERGED = Path(__file__).resolve().parent / "converged_generation.npz"
 CONVERGED_SPEC = REPO / "results" / "confirmatory" / "c1_decoupled" / "spec.yaml"
 

@@ -154,7 +154,18 @@ def new_genomes(previous: np.ndarray, genomes: np.ndarray) -> np.ndarray:
     return np.array(out, dtype=int)
 
 
-def _champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarray,
+def simulated_per_generation(evolution: store.Evolution) -> list[tuple[int, int]]:
+    """(genomes evaluated, steps simulated) of every generation of a stored run, as evolve ran them
+    (new_genomes; generation 0 is all evaluated): what each generation cost."""
+    out = []
+    for g in range(evolution.generations):
+        n = evolution.genomes.shape[1]
+        new = np.arange(n) if g == 0 else new_genomes(evolution.genomes[g - 1], evolution.genomes[g])
+        out.append((len(new), int(evolution.steps[g, new].sum())))
+    return out
+
+
+def champion_file(spec: Spec, replicate: int, generation: int, genome: np.ndarray,
                    result: episode.EpisodeResult) -> store.Champion:
     return store.Champion(dump_spec(spec), spec.controller.value, spec.run.seed, replicate, generation,
                           result.fitness, result.steps, result.stop_reason, genome, result.trajectory)
@@ -219,6 +230,12 @@ def _summary(rep_dir: Path, replicate: int, generations: int, best_fitness: floa
     return ReplicateSummary(replicate, generations, best_fitness, int(best_generation), "complete")
 
 
+def evolution_attrs(spec: Spec, replicate: int) -> dict:
+    """What a new evolution file records of its run: the spec, its science hash, seed, replicate, controller."""
+    return {"spec": dump_spec(spec), "spec_hash": spec.science_hash(), "seed": spec.run.seed,
+            "replicate": replicate, "controller": spec.controller.value}
+
+
 def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                   progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False) -> ReplicateSummary:
     """Evolve one replicate to spec.ga.generations, continuing a stored one when `resume`.
@@ -248,9 +265,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
             writer.close()
             raise
     else:
-        attrs = {"spec": dump_spec(spec), "spec_hash": spec.science_hash(), "seed": spec.run.seed,
-                 "replicate": replicate, "controller": spec.controller.value}
-        writer = store.EvolutionWriter.create(path, attrs, gas.population, length)
+        writer = store.EvolutionWriter.create(path, evolution_attrs(spec, replicate), gas.population, length)
     try:
         start_at = writer.generations_complete
         if start_at > 0:
@@ -313,7 +328,7 @@ def run_replicate(spec: Spec, replicate: int, rep_dir: Path, executor: Executor,
                     result = episode.check_rerun(recording.result()[0], fitness[champ], steps[champ], reasons[champ])
                 best_traj = result.trajectory
                 if changed:
-                    store.write_champion(rep_dir / "best.h5", _champion_file(world, replicate, g, genomes[champ], result))
+                    store.write_champion(rep_dir / "best.h5", champion_file(world, replicate, g, genomes[champ], result))
             traj = best_traj if mode == "all" or (mode == "changed" and changed) else None
             champ_genome = genomes[champ].copy()
             writer.append(g, genomes, fitness, steps, reasons, champ, traj)

@@ -26,7 +26,7 @@ import numpy as np
 
 from bipedga import episode, store
 from bipedga.errors import BipedgaError
-from bipedga.evolve import new_genomes, replicate_dir
+from bipedga.evolve import replicate_dir, simulated_per_generation
 from bipedga.spec import load_spec, spec_from_text
 
 CONTROL_GENERATION = 149  # 0-based: the 150th generation
@@ -70,11 +70,10 @@ def harvest_arm(run_dir: Path, out: Path) -> list[int]:
         with open(target / "fitness.csv", "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["generation", "best", "mean", "median", "evaluated", "steps_simulated"])
-            for g in range(evo.generations):
+            for g, (evaluated, steps) in enumerate(simulated_per_generation(evo)):
                 f = evo.fitness[g]
-                new = np.arange(len(f)) if g == 0 else new_genomes(evo.genomes[g - 1], evo.genomes[g])
                 w.writerow([g, repr(float(evo.champion_fitness[g])), repr(float(np.mean(f))), repr(float(np.median(f))),
-                            len(new), int(evo.steps[g, new].sum())])
+                            evaluated, steps])
         done.append(r)
     return done
 
