@@ -17,6 +17,7 @@ import shutil
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +26,7 @@ from benchmarks.workload import REPO, bench_genomes, converged_generation, logge
 from bipedga import episode, store
 from bipedga import reference as loop_oracle  # the Python reference of the compiled step loop, timed as "python_loop"
 from bipedga.evolve import champion_file, evolution_attrs, evolve, prepare_run_dir, replicate_dir, simulated_per_generation
-from bipedga.executor import DaskExecutor, LocalExecutor
+from bipedga.executor import REPLICATES_PER_WORKER, DaskExecutor, LocalExecutor, concurrency
 from bipedga.sim import World
 from bipedga.spec import Spec, parse_spec
 
@@ -108,43 +109,48 @@ def evolve_evals_per_s(spec: Spec, executor) -> float:
 
 
 def converged_run(directory: Path, spec: Spec) -> tuple[Path, Spec]:
-    """A run directory holding one generation: a real converged one (workload.converged_generation, the
-    spec's population best of it), with its stored fitness and its champion's file. Timed evolutions resume
-    it (`timed_generations`), so they run the real pipeline on the kind of generation that takes nearly
-    all of a paper-size run's time, not on the first, short-lived random generations. `spec` gives the
-    population, name, run and record settings; the science is the stored generation's. Returns the
-    directory and the spec to resume it with."""
+    """A run directory whose spec.run.replicates replicates each hold one generation: a real converged one
+    (workload.converged_generation, the spec's population best of it), with its stored fitness and its
+    champion's file. Timed evolutions resume it (`timed_generations`), so they run the real pipeline on the
+    kind of generation that takes nearly all of a paper-size run's time, not on the first, short-lived
+    random generations; each replicate breeds its own next generation from it (replicate r draws from
+    (seed, r, generation)). `spec` gives the population, name, run and record settings; the science is
+    the stored generation's. Returns the directory and the spec to resume it with."""
     run_spec, genomes, fitness, steps, reasons = converged_generation(spec.ga.population)
     n = spec.ga.population
-    run_dir = directory / f"converged-{n}"
+    run_dir = directory / f"converged-{n}-{spec.run.replicates}"
     first = run_spec.with_overrides(name=spec.name, run=spec.run.model_dump(), record=spec.record.model_dump(),
                                     ga={"generations": 1})
     prepare_run_dir(run_dir, first)
-    rep = replicate_dir(run_dir, 0)
-    rep.mkdir()
-    writer = store.EvolutionWriter.create(rep / "evolution.h5", evolution_attrs(first, 0), n, genomes.shape[1])
-    writer.append(0, genomes, fitness, steps.astype(np.int32), reasons.astype(np.int8), 0, None)
-    writer.set_status("complete")
-    writer.close()
-    store.write_champion(rep / "best.h5", champion_file(first, 0, 0, genomes[0], episode.evaluate(first, genomes[0])))
+    champion = champion_file(first, 0, 0, genomes[0], episode.evaluate(first, genomes[0]))
+    for r in range(spec.run.replicates):
+        rep = replicate_dir(run_dir, r)
+        rep.mkdir()
+        writer = store.EvolutionWriter.create(rep / "evolution.h5", evolution_attrs(first, r), n, genomes.shape[1])
+        writer.append(0, genomes, fitness, steps.astype(np.int32), reasons.astype(np.int8), 0, None)
+        writer.set_status("complete")
+        writer.close()
+        store.write_champion(rep / "best.h5", replace(champion, replicate=r))
     return run_dir, first
 
 
 def timed_generations(spec: Spec, template: Path, executor, generations: int) -> dict[str, float]:
-    """`generations` more generations of a copy of `template` (converged_run) through `executor`: evaluations
-    per second, wall seconds per generation, and this (main) process's CPU seconds per generation (GA,
-    hand-offs, result unpacking, HDF5 writing, champion files: the work no worker can share)."""
+    """`generations` more generations of every replicate of a copy of `template` (converged_run) through
+    `executor`, evolved as `bipedga evolve` does (executor.concurrency replicates at once): evaluations per
+    second, and per replicate-generation the wall seconds, this (main) process's CPU seconds (GA, hand-offs,
+    result unpacking, HDF5 writing, champion files: the work no worker can share), evaluations and steps."""
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
         shutil.copytree(template, run_dir)
         counted = []
         wall, cpu = time.perf_counter(), time.process_time()
         evolve(spec.with_overrides(ga={"generations": 1 + generations}), run_dir, executor,
-               progress=lambda s: counted.append(s.evaluations), resume=True)
+               progress=lambda s: counted.append(s.evaluations), resume=True, threads=concurrency(executor, spec.run.workers))
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-        steps = _steps_per_generation(replicate_dir(run_dir, 0) / "evolution.h5", 1)
-    return {"evals_per_s": sum(counted) / wall, "wall_s": wall / generations, "main_cpu_s": cpu / generations,
-            "evaluations": sum(counted) / generations, "steps": float(np.mean(steps))}
+        steps = [s for r in range(spec.run.replicates) for s in _steps_per_generation(replicate_dir(run_dir, r) / "evolution.h5", 1)]
+    n = generations * spec.run.replicates
+    return {"evals_per_s": sum(counted) / wall, "wall_s": wall / n, "main_cpu_s": cpu / n,
+            "evaluations": sum(counted) / n, "steps": float(np.mean(steps))}
 
 
 def projected_speedups(generation_s: float, serial_s: float, longest_episode_s: float,
@@ -304,9 +310,13 @@ def main() -> None:
     # The executors are timed in turn and each figure is the median of its rounds (a run of seconds
     # varies by several per cent on its own). The Dask cluster lives only for its own timing: idle, its
     # scheduler, nannies and workers still wake several times a second, which slows a local pool beside it.
+    # As many replicates as `bipedga evolve` runs at once on 2 workers (executor.concurrency), each resumed
+    # from the converged generation: while one waits for the last episode of its generation or breeds and
+    # writes the next, the others keep the workers busy, as in a paper-size run of 6 or 12 replicates.
     population = 40 if q else 200
     bench = parse_spec({"name": "bench", "ga": {"population": population, "generations": 2 if q else 4},
-                        "run": {"seed": 7, "replicates": 1}, "record": {"champion_trajectories": "changed"}})
+                        "run": {"seed": 7, "replicates": 2 * REPLICATES_PER_WORKER},
+                        "record": {"champion_trajectories": "changed"}})
     executors = {1: LocalExecutor(1), 2: LocalExecutor(2)}
     for key, ex in executors.items():  # start the workers outside the timing
         ex.map(episode.evaluate_chunk, [(bench, np.zeros((0, 60)))] * key)
@@ -334,14 +344,15 @@ def main() -> None:
                 spec_k = base.with_overrides(run={"workers": 2 if key == "dask" else key,
                                                   "executor": "dask" if key == "dask" else "local"})
                 converged[key].append(timed_generations(spec_k, template, ex, generations))
-                if r < (1 if q else 5):
-                    first[key].append(evolve_evals_per_s(spec_k.with_overrides(ga={"generations": bench.ga.generations}), ex))
+                if r < (1 if q else 5):  # one replicate, as the earlier benchmarks timed them
+                    first[key].append(evolve_evals_per_s(spec_k.with_overrides(ga={"generations": bench.ga.generations},
+                                                                               run={"replicates": 1}), ex))
                 if key == "dask":
                     ex.close()
         # The serial share at a larger population: one converged generation of 800 on one worker.
         larger = None
         if not q:
-            big_template, big = converged_run(Path(tmp), bench.with_overrides(ga={"population": 800}))
+            big_template, big = converged_run(Path(tmp), bench.with_overrides(ga={"population": 800}, run={"replicates": 1}))
             larger = timed_generations(big, big_template, executors[1], 1)
     capacity = parallel_capacity(spec, genomes, executors, 1 if q else 5, 1.0 if q else 4.0)
     for ex in executors.values():
@@ -391,6 +402,7 @@ def main() -> None:
         "serial_share": serial_s / generation_s_1,
         "serial_share_population_800": (larger["main_cpu_s"] / larger["wall_s"]) if larger else None,
         "evaluations_per_generation": _median(converged[1], "evaluations"),
+        "converged_replicates": bench.run.replicates,  # evolved at once, each from the converged generation
         "longest_episode_s": longest_episode_s,
         **projected_speedups(generation_s_1, serial_s, longest_episode_s),
         "setup_fraction": setup / step_time_2000,

@@ -5,7 +5,9 @@ from __future__ import annotations
 import faulthandler
 import signal
 import sys
+import threading
 import time
+from collections import deque
 from pathlib import Path
 from typing import Optional
 
@@ -147,10 +149,14 @@ def resume(
     _run_evolution(spec, run_dir, overwrite=False, resume=True)
 
 
+#: Seconds over which `evolve` shows its rate of evaluations.
+RATE_WINDOW = 20.0
+
+
 def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool, only: list[int] | None = None) -> None:
     from bipedga.evolve import GenerationStatus, prepare_run_dir
     from bipedga.evolve import evolve as run_evolve
-    from bipedga.executor import make_executor
+    from bipedga.executor import concurrency, make_executor
     from bipedga.limits import check_resources
 
     # Before anything starts or is written: a run too big for this machine's memory or disk.
@@ -173,10 +179,23 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool, only: lis
                         disable=not console.is_terminal)
     task = progress.add_task("evolve", total=total, rep="-", gen="-", best="-", mean="-", rate="-")
 
+    done: dict[int, int] = {}  # generations finished per replicate (several may evolve at once)
+    recent: deque = deque()  # (time, evaluations) of the generations finished in the last RATE_WINDOW s
+    lock = threading.Lock()
+
     def report(s: GenerationStatus) -> None:
-        stats["evals"] += s.evaluations
-        rate = s.evaluations / s.seconds if s.seconds > 0 else 0.0
-        progress.update(task, completed=chosen.index(s.replicate) * spec.ga.generations + s.generation + 1,
+        now = time.perf_counter()
+        with lock:
+            stats["evals"] += s.evaluations
+            done[s.replicate] = s.generation + 1
+            completed = sum(done.values())
+            # The run's rate over every replicate evolving at once, not one generation's own.
+            recent.append((now, s.evaluations))
+            while recent[0][0] < now - RATE_WINDOW:
+                recent.popleft()
+            span = max(now - recent[0][0] + s.seconds, 1e-9)
+            rate = sum(n for _, n in recent) / span
+        progress.update(task, completed=completed,
                         rep=f"replicate {s.replicate + 1}/{s.replicates}", gen=f"{s.generation + 1}/{s.generations}",
                         best=f"{s.best:7.3f}", mean=f"{s.mean:7.3f}", rate=f"{rate:6.1f}")
         if not console.is_terminal and (s.generation % 10 == 0 or s.generation + 1 == s.generations):
@@ -185,7 +204,8 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool, only: lis
 
     try:
         with progress:
-            summaries = run_evolve(spec, run_dir, executor, report, resume=resume, only=only)
+            summaries = run_evolve(spec, run_dir, executor, report, resume=resume, only=only,
+                                   threads=concurrency(executor, spec.run.workers))
     except KeyboardInterrupt:
         _fail(f"interrupted; finished generations are saved. Continue with: bipedga resume {run_dir}", 130)
     finally:
@@ -219,7 +239,7 @@ def sweep(
     and write DIR/sweep.csv, sweep.md, sweep-replicates.csv and sweep.png."""
     from bipedga import sweep as sw
     from bipedga import sweepfile
-    from bipedga.executor import make_executor
+    from bipedga.executor import concurrency, make_executor
 
     plan = sweepfile.load_sweep(sweep_path, sets, dict(workers=workers, executor=executor or ("dask" if scheduler else None),
                                                 scheduler=scheduler), todays_defaults=todays_defaults)
@@ -249,7 +269,7 @@ def sweep(
     try:
         sw.prepare_out_dir(plan, out, overwrite=overwrite, resume=resume)
         with progress:
-            sw.run_sweep(plan, out, pool, report, resume=resume, threads=sw.concurrency(pool, run.workers))
+            sw.run_sweep(plan, out, pool, report, resume=resume, threads=concurrency(pool, run.workers))
     except KeyboardInterrupt:
         _fail(f"interrupted; finished generations are saved. Continue with: bipedga sweep {sweep_path} --out {out} --resume", 130)
     finally:

@@ -16,7 +16,7 @@ import numpy as np
 from bipedga import controller as ctl
 from bipedga import episode, ga, store
 from bipedga.errors import BipedgaError
-from bipedga.executor import Executor
+from bipedga.executor import Executor, run_together
 from bipedga.spec import Spec, dump_spec, load_spec, spec_from_text
 
 
@@ -394,23 +394,30 @@ def prepare_run_dir(run_dir: Path, spec: Spec, overwrite: bool = False, resume: 
 
 def evolve(spec: Spec, run_dir: Path, executor: Executor,
            progress: Callable[[GenerationStatus], None] | None = None, resume: bool = False,
-           only: Sequence[int] | None = None) -> list[ReplicateSummary]:
+           only: Sequence[int] | None = None, threads: int = 1) -> list[ReplicateSummary]:
     """Run every replicate into run_dir (prepared by `prepare_run_dir`) and write the best.h5 of those run.
 
     With `resume`, complete replicates are kept and the others continue from their last complete generation.
     `only` runs just those replicates (0-based, each below spec.run.replicates), bit for bit as the whole
     run would: replicate r draws only from (seed, r, generation), so replicates can be spread over
-    machines or sessions (an array job) and their directories put side by side.
+    machines or sessions (an array job) and their directories put side by side. For the same reason
+    `threads` replicates may evolve at once on the one executor (executor.run_together, sized by
+    executor.concurrency): each keeps the workers busy while another waits for the last episode of
+    its generation or breeds and writes the next, and `progress` is then called from their threads.
     """
     run_dir = Path(run_dir)
     chosen = range(spec.run.replicates) if only is None else sorted(set(only))
     for r in chosen:
         if not 0 <= r < spec.run.replicates:
             raise BipedgaError(f"replicate {r}: the spec has replicates 0-{spec.run.replicates - 1} (run.replicates {spec.run.replicates})")
-    summaries = []
-    for r in chosen:
-        done = completed_replicate(spec, run_dir, r) if resume else None
-        summaries.append(done or run_replicate(spec, r, replicate_dir(run_dir, r), executor, progress, resume=resume))
+
+    def job(r: int) -> Callable[[Executor], ReplicateSummary]:
+        def run(shared: Executor) -> ReplicateSummary:
+            done = completed_replicate(spec, run_dir, r) if resume else None
+            return done or run_replicate(spec, r, replicate_dir(run_dir, r), shared, progress, resume=resume)
+        return run
+
+    summaries = run_together([job(r) for r in chosen], executor, threads)
     write_run_best(run_dir, summaries)
     return summaries
 

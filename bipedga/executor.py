@@ -15,11 +15,11 @@ import os
 import signal
 import threading
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import FIRST_EXCEPTION, CancelledError, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_EXCEPTION, CancelledError, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from multiprocessing import resource_tracker
-from typing import Any, Protocol
+from typing import Any, Protocol, TypeVar
 
 from bipedga.errors import BipedgaError
 from bipedga.spec import RunSpec
@@ -351,6 +351,80 @@ class _DaskBatch:
 
     def result(self) -> list[Any]:
         return self.executor._gather(self.futures)
+
+
+#: Replicates evolved at once per worker: while one waits for the last episode of its generation,
+#: its champion's recording or its re-run, or breeds and writes a generation, another keeps the
+#: workers busy. Results never depend on it (replicate r draws only from (seed, r, generation)).
+REPLICATES_PER_WORKER = 2
+
+
+def concurrency(executor: Executor, workers: int) -> int:
+    """Replicates to evolve at once on this executor: one for the main process's own physics client."""
+    return 1 if isinstance(executor, InlineExecutor) else max(2, REPLICATES_PER_WORKER * workers)
+
+
+class _Stoppable:
+    """The shared executor as the jobs of `run_together` see it: once they stop (Ctrl-C, or an error in
+    another job) each job's next hand-off raises KeyboardInterrupt, so its replicate is closed as
+    interrupted, with every complete generation kept."""
+
+    def __init__(self, inner: Executor, stop: threading.Event) -> None:
+        self.inner, self.stop = inner, stop
+
+    @property
+    def description(self) -> str:
+        return self.inner.description
+
+    def submit(self, fn: Callable[..., Any], tasks: Sequence[tuple]):
+        if self.stop.is_set():
+            raise KeyboardInterrupt("stopping")
+        return self.inner.submit(fn, tasks)
+
+    def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
+        return self.submit(fn, tasks).result()
+
+    def close(self) -> None:  # the owner of run_together closes the real executor
+        pass
+
+
+T = TypeVar("T")
+
+
+def run_together(jobs: Sequence[Callable[[Executor], T]], executor: Executor, threads: int) -> list[T]:
+    """Run the jobs, `threads` at a time in threads of this process, each handing its evaluations to
+    the one shared `executor` (passed to it); their results in the order of `jobs`. The first
+    failure, in the order of `jobs`, is raised once every job has stopped at its next hand-off.
+    One thread (or one job) runs them one after another in this thread."""
+    if isinstance(executor, InlineExecutor):
+        threads = 1  # its evaluations share this process's one physics client
+    if threads <= 1 or len(jobs) <= 1:
+        return [job(executor) for job in jobs]  # in this thread: Ctrl-C stops the wait at once
+    stop = threading.Event()
+    shared = _Stoppable(executor, stop)
+    pool = ThreadPoolExecutor(max(1, min(threads, len(jobs))), thread_name_prefix="replicate")
+    futures = [pool.submit(job, shared) for job in jobs]
+    try:
+        # In slices: the OS may deliver Ctrl-C or SIGTERM to a job's thread, and Python runs the
+        # handler only when this (the main) thread next executes, which an unbounded wait would
+        # put off until every job is done.
+        pending = set(futures)
+        while pending:
+            done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
+            if any(f.exception() is not None for f in done):
+                break
+        for f in futures:
+            if f.done() and f.exception() is not None:
+                raise f.exception()
+        return [f.result() for f in futures]
+    except BaseException:
+        stop.set()
+        for f in futures:
+            f.cancel()
+        wait(futures)  # each running job stops at its next hand-off to the executor
+        raise
+    finally:
+        pool.shutdown(wait=True)
 
 
 def make_executor(run: RunSpec) -> Executor:

@@ -19,9 +19,9 @@ import os
 import shutil
 import statistics
 import threading
-from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -38,18 +38,13 @@ from bipedga.evolve import (
     spec_difference,
     write_run_best,
 )
-from bipedga.executor import POLL_SECONDS, Executor, InlineExecutor
+from bipedga.executor import Executor, run_together
 from bipedga.limits import check_resources
 from bipedga.spec import Spec, spec_from_text, upper_bound
 from bipedga.sweepfile import FORMAT, MAX_POINTS, Point, Sweep, check_point_dir, show_value
 
 MANIFEST = "sweep.json"
 RERUN_FILE = "rerun.json"
-#: Replicates evolved at once per worker: while one waits for its champion's recording or its
-#: re-run, or writes a generation, another keeps the worker busy.
-REPLICATES_PER_WORKER = 2
-
-
 def _write_json(path: Path, data: Any) -> None:
     """Written whole or not at all: a kill mid-write leaves the previous file (or none)."""
     tmp = path.with_name(path.name + ".tmp")
@@ -198,30 +193,6 @@ class SweepStatus:
     last: str = ""  # what just finished, for a log line
 
 
-class _Stoppable:
-    """The shared executor as the replicate threads see it: once the sweep stops (Ctrl-C, or an error in
-    another replicate) each thread's next hand-off raises KeyboardInterrupt, so its replicate is closed
-    as interrupted, with every complete generation kept."""
-
-    def __init__(self, inner: Executor, stop: threading.Event) -> None:
-        self.inner, self.stop = inner, stop
-
-    @property
-    def description(self) -> str:
-        return self.inner.description
-
-    def submit(self, fn: Callable[..., Any], tasks: Sequence[tuple]):
-        if self.stop.is_set():
-            raise KeyboardInterrupt("sweep stopping")
-        return self.inner.submit(fn, tasks)
-
-    def map(self, fn: Callable[..., Any], tasks: Sequence[tuple]) -> list[Any]:
-        return self.submit(fn, tasks).result()
-
-    def close(self) -> None:  # the sweep's owner closes the real executor
-        pass
-
-
 @dataclass
 class _Tally:
     status: SweepStatus
@@ -229,11 +200,6 @@ class _Tally:
     generations: dict[tuple[str, int], int] = field(default_factory=dict)
     left: dict[str, int] = field(default_factory=dict)  # replicates of a point still to finish
     summaries: dict[str, list[ReplicateSummary]] = field(default_factory=dict)
-
-
-def concurrency(executor: Executor, workers: int) -> int:
-    """Replicates to evolve at once on this executor: one for the main process's own physics client."""
-    return 1 if isinstance(executor, InlineExecutor) else max(2, REPLICATES_PER_WORKER * workers)
 
 
 def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[SweepStatus], None] | None = None,
@@ -246,10 +212,6 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
     complete generation and reuses finished re-runs (their rerun.json).
     """
     out = Path(out)
-    if isinstance(executor, InlineExecutor):
-        threads = 1  # its evaluations share this process's one physics client
-    stop = threading.Event()
-    shared = _Stoppable(executor, stop)
     jobs = [(p, r) for p in sweep.points for r in range(p.spec.run.replicates)]
     tally = _Tally(SweepStatus(len(sweep.points), 0, len(jobs), 0, sum(p.spec.run.replicates * p.spec.ga.generations
                                                                       for p in sweep.points), 0))
@@ -267,7 +229,7 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
             tally.status.generations_done += max(0, done - before)
             report()
 
-    def job(p: Point, r: int) -> ReplicateOutcome:
+    def job(p: Point, r: int, shared: Executor) -> ReplicateOutcome:
         point_dir = out / p.name
         rep_dir = replicate_dir(point_dir, r)
         summary = completed_replicate(p.spec, point_dir, r) if resume else None
@@ -300,30 +262,7 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
                                 data["stop_reason"], data["touchdowns_left"], data["touchdowns_right"], data["alternations"],
                                 data["first_walker_generation"])
 
-    pool = ThreadPoolExecutor(max(1, min(threads, len(jobs))), thread_name_prefix="sweep-replicate")
-    futures = [pool.submit(job, p, r) for p, r in jobs]
-    try:
-        # In slices: the OS may deliver Ctrl-C or SIGTERM to a replicate's thread, and Python runs
-        # the handler only when this (the main) thread next executes, which an unbounded wait
-        # would put off until the whole sweep is done.
-        pending = set(futures)
-        while pending:
-            done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
-            if any(f.exception() is not None for f in done):
-                break
-        for f in futures:  # the first failure in the sweep's order
-            if f.done() and f.exception() is not None:
-                raise f.exception()
-        results = [f.result() for f in futures]
-    except BaseException:
-        stop.set()
-        for f in futures:
-            f.cancel()
-        wait(futures)  # each running replicate stops at its next hand-off to the executor
-        raise
-    finally:
-        pool.shutdown(wait=True)
-    return results
+    return run_together([partial(job, p, r) for p, r in jobs], executor, threads)
 
 
 # -- the tables ----------------------------------------------------------------------------------------

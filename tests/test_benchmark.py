@@ -57,6 +57,8 @@ def test_quick_benchmark_reports_every_figure_consistently(repo):
     assert "converged run results/confirmatory/c1_decoupled" in out["paper_table_source"]
     assert out["setup_fraction"] == out["setup_s_per_eval"] / (2000 / out["episode_steps_per_s"])
     assert out["genomes"] >= 1  # committed champions that run the whole episode were found
+    # The converged workload is what `bipedga evolve` runs at once on 2 workers: several replicates.
+    assert out["converged_replicates"] == 4
 
 
 def test_benchmark_genomes_are_champions_that_complete_the_episode_or_it_refuses():

@@ -137,6 +137,42 @@ def test_one_and_two_workers_give_identical_runs(runs, smoke):
     assert ca.fitness == cb.fitness and np.array_equal(ca.genome, cb.genome)
 
 
+def test_replicates_evolved_at_once_equal_one_after_another(runs, smoke, tmp_path):
+    """The command line evolves several replicates at once on the shared workers (executor.concurrency);
+    evolving them one after another gives the same files, bit for bit."""
+    run_dir = tmp_path / "one-after-another"
+    prepare_run_dir(run_dir, smoke)
+    pool = LocalExecutor(2)
+    try:
+        evolve(smoke, run_dir, pool, threads=1)
+    finally:
+        pool.close()
+    for a, b in zip(_evolutions(run_dir, smoke), _evolutions(runs[2], smoke)):
+        assert np.array_equal(a.fitness, b.fitness) and np.array_equal(a.genomes, b.genomes)
+        assert np.array_equal(a.steps, b.steps) and np.array_equal(a.champion_genome, b.champion_genome)
+        for g in a.trajectory_generations:
+            ta, tb = store.read_trajectory(a.path, g), store.read_trajectory(b.path, g)
+            assert all(np.array_equal(ta[k], tb[k]) for k in ta)
+    assert a.trajectory_generations == b.trajectory_generations
+
+
+def test_replicates_evolve_at_once_on_a_pool_one_at_a_time_inline(tmp_path, smoke):
+    """Which replicates run at once, seen from their progress reports: on a pool both are under way
+    together; inline (one physics client in this process) the second starts after the first ends."""
+    for executor, interleaved in ((LocalExecutor(1), True), (InlineExecutor(), False)):
+        run_dir = tmp_path / type(executor).__name__
+        prepare_run_dir(run_dir, smoke)
+        order = []
+        try:
+            evolve(smoke, run_dir, executor, progress=lambda s, order=order: order.append(s.replicate), threads=2)
+        finally:
+            executor.close()
+        firsts = [order.index(r) for r in (0, 1)]
+        lasts = [len(order) - 1 - order[::-1].index(r) for r in (0, 1)]
+        assert sorted(order) == [0] * smoke.ga.generations + [1] * smoke.ga.generations
+        assert (max(firsts) < min(lasts)) == interleaved, order
+
+
 def test_replicates_differ(runs, smoke):
     a, b = _evolutions(runs[1], smoke)
     assert not np.array_equal(a.genomes[0], b.genomes[0])

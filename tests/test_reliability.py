@@ -220,7 +220,8 @@ def test_sigkill_at_any_moment_then_resume_gives_the_uninterrupted_run(tmp_path,
     run_dir = tmp_path / "run"
     rep0, rep1 = run_dir / "replicate-00" / "evolution.h5", run_dir / "replicate-01" / "evolution.h5"
 
-    # Killed in replicate 0, after 3 generations; the workers must not outlive their main process.
+    # Killed after 3 generations of replicate 0 (both replicates evolve at once, executor.concurrency);
+    # the workers must not outlive their main process.
     proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir)
     wait_until(proc, lambda: generations_complete(rep0) >= 3, "3 generations of replicate 0")
     assert store.read_evolution(rep0).generations >= 3  # readable while the run holds it open
@@ -231,12 +232,13 @@ def test_sigkill_at_any_moment_then_resume_gives_the_uninterrupted_run(tmp_path,
     assert not alive, f"workers outlived the killed main process: {alive}"
     assert 3 <= store.read_evolution(rep0).generations < 8
 
-    # Resumed with `bipedga resume`, killed again inside replicate 1.
+    # Resumed with `bipedga resume`, killed again once replicate 1 has gone 2 generations further.
+    before = generations_complete(rep1)
     proc = start_cli(bipedga_exe, "resume", run_dir)
-    wait_until(proc, lambda: generations_complete(rep1) >= 2, "2 generations of replicate 1")
+    wait_until(proc, lambda: generations_complete(rep1) >= before + 2, "2 more generations of replicate 1")
     proc.send_signal(signal.SIGKILL)
     assert finish(proc).returncode == -signal.SIGKILL
-    assert store.read_evolution(rep0).attrs["status"] == "complete"
+    assert before + 2 <= store.read_evolution(rep1).generations
 
     # Resumed with `evolve SPEC --resume`, on two workers this time: where evaluations run may change.
     res = run_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir, "--resume", "--workers", "2")
@@ -325,7 +327,8 @@ def test_sigterm_stops_a_background_run_cleanly_and_it_resumes(tmp_path, bipedga
     fails(res, "interrupted", f"bipedga resume {run_dir}", code=130)
     assert "KeyboardInterrupt" not in res.stderr and "leaked" not in res.stderr
     statuses = [store.read_evolution(p).attrs["status"] for p in sorted(run_dir.glob("replicate-*/evolution.h5"))]
-    assert statuses[-1] == "interrupted" and set(statuses[:-1]) <= {"complete"}
+    # Both replicates evolve at once (executor.concurrency): each is closed as interrupted, none is left "running".
+    assert statuses == ["interrupted", "interrupted"], statuses
     res = run_cli(bipedga_exe, "resume", run_dir)
     assert res.returncode == 0, res.stderr
     assert_identical_runs(reference, run_dir)

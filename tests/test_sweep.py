@@ -532,7 +532,7 @@ def test_a_signal_that_lands_on_a_replicate_thread_still_stops_the_sweep(tmp_pat
     is done would leave a sweep that cannot be stopped (seen on a 300-generation sweep)."""
     import threading
 
-    from bipedga.executor import InlineExecutor
+    from bipedga.executor import LocalExecutor
     from bipedga.sweep import prepare_out_dir, run_sweep
 
     path = tmp_path / "long.yaml"
@@ -545,7 +545,7 @@ def test_a_signal_that_lands_on_a_replicate_thread_still_stops_the_sweep(tmp_pat
     def interrupt_a_replicate_thread() -> None:
         t0 = time.monotonic()
         while time.monotonic() - t0 < TIMEOUT:
-            threads = [t for t in threading.enumerate() if t.name.startswith("sweep-replicate")]
+            threads = [t for t in threading.enumerate() if t.name.startswith("replicate")]
             if threads and generations_complete(first) >= 2:
                 signal.pthread_kill(threads[0].ident, signal.SIGINT)
                 sent.append(threads[0].name)
@@ -554,12 +554,14 @@ def test_a_signal_that_lands_on_a_replicate_thread_still_stops_the_sweep(tmp_pat
 
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # a background job may ignore it
     helper = threading.Thread(target=interrupt_a_replicate_thread)
+    pool = LocalExecutor(1)
     try:
         helper.start()
         with pytest.raises(KeyboardInterrupt):
-            run_sweep(sweep, out, InlineExecutor(), threads=2)  # clamped to 1: one physics client per process
+            run_sweep(sweep, out, pool, threads=2)
     finally:
         helper.join()
+        pool.close()
         signal.signal(signal.SIGINT, previous)
     assert sent, "no replicate thread was found to signal"
     done = [generations_complete(p) for p in out.glob("*/replicate-*/evolution.h5")]
