@@ -27,8 +27,11 @@ demo: $(STAMP)  ## evolve the quick demo experiment (a walker in 80 generations)
 	$(BIN)/bipedga page runs/quick --out runs/quick/page.html
 	@echo "Page: $(CURDIR)/runs/quick/page.html"
 
+# Two pytest processes, one test file each at a time (pytest-xdist): many tests wait on worker
+# processes, files or a Dask cluster, so one process leaves a core idle much of the time; a file's
+# module fixtures (a reference run, say) are then built once.
 test: $(STAMP)  ## run the whole test suite
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 lint: $(STAMP)
 	$(BIN)/ruff check bipedga tests benchmarks studies
