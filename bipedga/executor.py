@@ -276,6 +276,15 @@ def _batch_one_at_a_time(fn: Callable[..., Any], batch: Sequence[tuple]) -> list
 DASK_TASKS_PER_THREAD = 16
 
 
+#: Dask's own monitoring, slowed down for the local cluster bipedga starts: by default its event loops
+#: check themselves every 20 ms, a system monitor runs every 0.5 s, each nanny reads its worker's
+#: memory every 0.1 s and a statistical profiler samples every worker's stack every 10 ms. Idle, that
+#: took 0.27 of a core on a 2-core machine (0.03 with these settings), taken from the evaluations
+#: beside it. Nothing here changes what runs or where; a cluster of one's own keeps its own settings.
+QUIET_LOCAL_CLUSTER = {"distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "2s",
+                       "distributed.worker.memory.monitor-interval": "1s", "distributed.worker.profile.enabled": False}
+
+
 class DaskExecutor:
     """Tasks sent to a dask.distributed cluster: an existing one at `scheduler`, or a local one.
 
@@ -285,6 +294,7 @@ class DaskExecutor:
 
     def __init__(self, scheduler: str | None, workers: int, retries: int = 3, timeout: float = 10) -> None:
         try:
+            import dask
             from dask.distributed import Client, LocalCluster
         except ImportError:
             raise BipedgaError("the dask executor needs dask.distributed: pip install 'bipedga[dask]'") from None
@@ -300,7 +310,7 @@ class DaskExecutor:
             n = max(1, workers)
             try:
                 # Started with SIGINT blocked, so its worker processes (and its event-loop thread) leave Ctrl-C to us.
-                with _sigint_blocked():
+                with _sigint_blocked(), dask.config.set(QUIET_LOCAL_CLUSTER):
                     self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                                                  dashboard_address=None, silence_logs=logging.ERROR)
                     self._client = Client(self._cluster)

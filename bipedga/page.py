@@ -458,7 +458,8 @@ def _report_run(run_dir: Path, steps: int, tally: _Tally) -> RunReport:
         started.append(rep_dir)
 
     rep = build_report([run_dir], steps=steps, progress=each)[0]
-    tally(f"re-ran {run_dir}", advance=1, line=f"re-ran the {len(rep.replicates)} champion{'s' if len(rep.replicates) != 1 else ''} of {run_dir} for {steps} steps")
+    n = len(rep.replicates)
+    tally(f"re-ran {run_dir}", advance=1, line=f"re-ran the {n} champion{'s' if n != 1 else ''} of {run_dir} for {steps} steps")
     return rep
 
 

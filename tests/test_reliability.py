@@ -639,6 +639,22 @@ def test_file_size_limit_fails_in_one_line_and_the_run_resumes(tmp_path, bipedga
     assert_identical_runs(reference, run_dir)
 
 
+def test_the_local_dask_cluster_runs_with_its_own_monitoring_slowed():
+    """bipedga's local cluster starts with executor.QUIET_LOCAL_CLUSTER (idle, Dask's default monitoring
+    took 0.27 of a core here): its workers hold those settings and run no statistical profiler."""
+    import dask
+
+    from bipedga.executor import QUIET_LOCAL_CLUSTER, DaskExecutor
+
+    ex = DaskExecutor(None, 1)
+    try:
+        settings = ex._client.run(lambda: {k: dask.config.get(k) for k in QUIET_LOCAL_CLUSTER})
+        profiled = ex._client.run(lambda dask_worker: "profile" in dask_worker.periodic_callbacks)
+    finally:
+        ex.close()
+    assert list(settings.values()) == [QUIET_LOCAL_CLUSTER] and list(profiled.values()) == [False]
+
+
 # -- bad input: Dask ----------------------------------------------------------------------------
 
 
