@@ -26,7 +26,7 @@ from benchmarks.workload import REPO, bench_genomes, converged_generation, logge
 from bipedga import episode, store
 from bipedga import reference as loop_oracle  # the Python reference of the compiled step loop, timed as "python_loop"
 from bipedga.evolve import champion_file, evolution_attrs, evolve, prepare_run_dir, replicate_dir, simulated_per_generation
-from bipedga.executor import REPLICATES_PER_WORKER, DaskExecutor, LocalExecutor, concurrency
+from bipedga.executor import REPLICATES_PER_WORKER, DaskExecutor, LocalExecutor, replicates_at_once
 from bipedga.sim import World
 from bipedga.spec import Spec, parse_spec
 
@@ -136,7 +136,7 @@ def converged_run(directory: Path, spec: Spec) -> tuple[Path, Spec]:
 
 def timed_generations(spec: Spec, template: Path, executor, generations: int) -> dict[str, float]:
     """`generations` more generations of every replicate of a copy of `template` (converged_run) through
-    `executor`, evolved as `bipedga evolve` does (executor.concurrency replicates at once): evaluations per
+    `executor`, evolved as `bipedga evolve` does (executor.replicates_at_once at a time): evaluations per
     second, and per replicate-generation the wall seconds, this (main) process's CPU seconds (GA, hand-offs,
     result unpacking, HDF5 writing, champion files: the work no worker can share), evaluations and steps."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -145,7 +145,7 @@ def timed_generations(spec: Spec, template: Path, executor, generations: int) ->
         counted = []
         wall, cpu = time.perf_counter(), time.process_time()
         evolve(spec.with_overrides(ga={"generations": 1 + generations}), run_dir, executor,
-               progress=lambda s: counted.append(s.evaluations), resume=True, threads=concurrency(executor, spec.run.workers))
+               progress=lambda s: counted.append(s.evaluations), resume=True, threads=replicates_at_once(spec.run))
         wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
         steps = [s for r in range(spec.run.replicates) for s in _steps_per_generation(replicate_dir(run_dir, r) / "evolution.h5", 1)]
     n = generations * spec.run.replicates
@@ -310,7 +310,7 @@ def main() -> None:
     # The executors are timed in turn and each figure is the median of its rounds (a run of seconds
     # varies by several per cent on its own). The Dask cluster lives only for its own timing: idle, its
     # scheduler, nannies and workers still wake several times a second, which slows a local pool beside it.
-    # As many replicates as `bipedga evolve` runs at once on 2 workers (executor.concurrency), each resumed
+    # As many replicates as `bipedga evolve` runs at once on 2 workers (executor.replicates_at_once), each resumed
     # from the converged generation: while one waits for the last episode of its generation or breeds and
     # writes the next, the others keep the workers busy, as in a paper-size run of 6 or 12 replicates.
     population = 40 if q else 200

@@ -156,7 +156,7 @@ RATE_WINDOW = 20.0
 def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool, only: list[int] | None = None) -> None:
     from bipedga.evolve import GenerationStatus, prepare_run_dir
     from bipedga.evolve import evolve as run_evolve
-    from bipedga.executor import concurrency, make_executor
+    from bipedga.executor import make_executor, replicates_at_once
     from bipedga.limits import check_resources
 
     # Before anything starts or is written: a run too big for this machine's memory or disk.
@@ -205,7 +205,7 @@ def _run_evolution(spec, run_dir: Path, overwrite: bool, resume: bool, only: lis
     try:
         with progress:
             summaries = run_evolve(spec, run_dir, executor, report, resume=resume, only=only,
-                                   threads=concurrency(executor, spec.run.workers))
+                                   threads=replicates_at_once(spec.run))
     except KeyboardInterrupt:
         _fail(f"interrupted; finished generations are saved. Continue with: bipedga resume {run_dir}", 130)
     finally:
@@ -239,7 +239,7 @@ def sweep(
     and write DIR/sweep.csv, sweep.md, sweep-replicates.csv and sweep.png."""
     from bipedga import sweep as sw
     from bipedga import sweepfile
-    from bipedga.executor import concurrency, make_executor
+    from bipedga.executor import make_executor, replicates_at_once
 
     plan = sweepfile.load_sweep(sweep_path, sets, dict(workers=workers, executor=executor or ("dask" if scheduler else None),
                                                 scheduler=scheduler), todays_defaults=todays_defaults)
@@ -269,7 +269,7 @@ def sweep(
     try:
         sw.prepare_out_dir(plan, out, overwrite=overwrite, resume=resume)
         with progress:
-            sw.run_sweep(plan, out, pool, report, resume=resume, threads=concurrency(pool, run.workers))
+            sw.run_sweep(plan, out, pool, report, resume=resume, threads=replicates_at_once(run))
     except KeyboardInterrupt:
         _fail(f"interrupted; finished generations are saved. Continue with: bipedga sweep {sweep_path} --out {out} --resume", 130)
     finally:

@@ -402,7 +402,7 @@ def evolve(spec: Spec, run_dir: Path, executor: Executor,
     run would: replicate r draws only from (seed, r, generation), so replicates can be spread over
     machines or sessions (an array job) and their directories put side by side. For the same reason
     `threads` replicates may evolve at once on the one executor (executor.run_together, sized by
-    executor.concurrency): each keeps the workers busy while another waits for the last episode of
+    executor.replicates_at_once): each keeps the workers busy while another waits for the last episode of
     its generation or breeds and writes the next, and `progress` is then called from their threads.
     """
     run_dir = Path(run_dir)

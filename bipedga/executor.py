@@ -369,9 +369,12 @@ class _DaskBatch:
 REPLICATES_PER_WORKER = 2
 
 
-def concurrency(executor: Executor, workers: int) -> int:
-    """Replicates to evolve at once on this executor: one for the main process's own physics client."""
-    return 1 if isinstance(executor, InlineExecutor) else max(2, REPLICATES_PER_WORKER * workers)
+def replicates_at_once(run: RunSpec) -> int:
+    """Replicates to evolve at once under these run settings: one when evaluations run in the main
+    process (its one physics client, make_executor's InlineExecutor), else two per worker."""
+    if run.executor == "local" and run.workers == 0:
+        return 1
+    return max(2, REPLICATES_PER_WORKER * run.workers)
 
 
 class _Stoppable:

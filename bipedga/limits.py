@@ -22,6 +22,7 @@ from pathlib import Path
 from bipedga import controller as ctl
 from bipedga.episode import TRAJECTORY_FIELDS
 from bipedga.errors import BipedgaError
+from bipedga.executor import replicates_at_once
 from bipedga.spec import Spec
 
 #: Bytes stored per genome and generation besides its genes: fitness (f8), steps (i4), stop reason (i1).
@@ -101,12 +102,15 @@ def estimate(spec: Spec) -> Estimate:
     )
     local = spec.run.executor == "local" or spec.run.scheduler is None
     workers = max(1, spec.run.workers) if local else 0  # a remote Dask cluster's workers are not this machine's
+    # The main process holds every replicate evolving at once (executor.replicates_at_once); a worker one episode.
+    at_once = min(R, replicates_at_once(spec.run))
+    each = ("run.replicates", "run.workers") if at_once > 1 else ()
     memory = (
-        Term("genomes and fitness", _GENOME_COPIES * P * (8 * length + _PER_GENOME + 3 * 8), ("ga.population",)),
+        Term("genomes and fitness", at_once * _GENOME_COPIES * P * (8 * length + _PER_GENOME + 3 * 8), ("ga.population",) + each),
         # ga.tournament draws an (n, size) int64 array of entrants and gathers their fitness (n <= P).
-        Term("tournaments", 16 * P * spec.ga.tournament_size, ("ga.population", "ga.tournament_size")),
-        Term("trajectories", (_TRAJECTORY_COPIES + _WORKER_TRAJECTORY_COPIES * workers) * traj,
-             ("episode.steps",) + (("run.workers",) if workers > 1 else ())),
+        Term("tournaments", at_once * 16 * P * spec.ga.tournament_size, ("ga.population", "ga.tournament_size") + each),
+        Term("trajectories", (at_once * _TRAJECTORY_COPIES + _WORKER_TRAJECTORY_COPIES * workers) * traj,
+             ("episode.steps",) + (("run.workers",) if workers > 1 or at_once > 1 else ()) + (("run.replicates",) if at_once > 1 else ())),
     )
     return Estimate(traj, evolution, disk, memory)
 

@@ -138,7 +138,7 @@ def test_one_and_two_workers_give_identical_runs(runs, smoke):
 
 
 def test_replicates_evolved_at_once_equal_one_after_another(runs, smoke, tmp_path):
-    """The command line evolves several replicates at once on the shared workers (executor.concurrency);
+    """The command line evolves several replicates at once on the shared workers (executor.replicates_at_once);
     evolving them one after another gives the same files, bit for bit."""
     run_dir = tmp_path / "one-after-another"
     prepare_run_dir(run_dir, smoke)

@@ -190,6 +190,22 @@ def test_run_too_big_for_memory(tmp_path, bipedga_exe):
     assert not out.exists()
 
 
+def test_the_memory_estimate_counts_every_replicate_evolving_at_once():
+    """evolve runs two replicates per worker at once in the main process (executor.replicates_at_once):
+    its memory estimate holds them all, and one when evaluations run in the main process."""
+    from bipedga.spec import Spec
+
+    def terms(**run) -> dict[str, limits.Term]:
+        return {t.what: t for t in limits.estimate(Spec().with_overrides(run=run)).memory}
+
+    one, twelve, inline = terms(replicates=1), terms(replicates=12), terms(replicates=12, workers=0)
+    assert twelve["genomes and fitness"].nbytes == 4 * one["genomes and fitness"].nbytes  # 2 workers: 4 at once
+    assert twelve["tournaments"].nbytes == 4 * one["tournaments"].nbytes
+    assert twelve["trajectories"].nbytes > one["trajectories"].nbytes
+    assert "run.replicates" in twelve["genomes and fitness"].fields
+    assert inline["genomes and fitness"].nbytes == one["genomes and fitness"].nbytes
+
+
 def test_refused_overwrite_leaves_the_existing_run(tmp_path, bipedga_exe, small_run):
     run = tmp_path / "run"
     shutil.copytree(small_run, run)

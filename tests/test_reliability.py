@@ -220,7 +220,7 @@ def test_sigkill_at_any_moment_then_resume_gives_the_uninterrupted_run(tmp_path,
     run_dir = tmp_path / "run"
     rep0, rep1 = run_dir / "replicate-00" / "evolution.h5", run_dir / "replicate-01" / "evolution.h5"
 
-    # Killed after 3 generations of replicate 0 (both replicates evolve at once, executor.concurrency);
+    # Killed after 3 generations of replicate 0 (both replicates evolve at once, executor.replicates_at_once);
     # the workers must not outlive their main process.
     proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir)
     wait_until(proc, lambda: generations_complete(rep0) >= 3, "3 generations of replicate 0")
@@ -327,7 +327,7 @@ def test_sigterm_stops_a_background_run_cleanly_and_it_resumes(tmp_path, bipedga
     fails(res, "interrupted", f"bipedga resume {run_dir}", code=130)
     assert "KeyboardInterrupt" not in res.stderr and "leaked" not in res.stderr
     statuses = [store.read_evolution(p).attrs["status"] for p in sorted(run_dir.glob("replicate-*/evolution.h5"))]
-    # Both replicates evolve at once (executor.concurrency): each is closed as interrupted, none is left "running".
+    # Both replicates evolve at once (executor.replicates_at_once): each is closed as interrupted, none is left "running".
     assert statuses == ["interrupted", "interrupted"], statuses
     res = run_cli(bipedga_exe, "resume", run_dir)
     assert res.returncode == 0, res.stderr
