@@ -40,7 +40,8 @@ def main() -> None:
     ap.add_argument("run_dir", type=Path)
     ap.add_argument("started", help="when the run started, UTC (ISO 8601, e.g. 2026-12-22T07:05:00Z)")
     ap.add_argument("bench_json", type=Path, help="the output of benchmarks/throughput.py --json")
-    ap.add_argument("--until", help="when the run stopped, UTC (default: now)")
+    ap.add_argument("--until", help="when the window ends, UTC (default: now); the generations counted are those "
+                                    "complete when this runs, so run it at that moment or on a stopped run")
     args = ap.parse_args()
     bench = json.loads(args.bench_json.read_text())
     t0 = datetime.fromisoformat(args.started.replace("Z", "+00:00"))
