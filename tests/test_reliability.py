@@ -355,10 +355,19 @@ def test_killed_and_crashed_workers_are_replaced_with_identical_results(tmp_path
     run_dir = tmp_path / "run"
     rep0, rep1 = run_dir / "replicate-00" / "evolution.h5", run_dir / "replicate-01" / "evolution.h5"
     proc = start_cli(bipedga_exe, "evolve", spec_file, "--out", run_dir, "--workers", "2")
-    victims = []
-    for path, n, sig in ((rep0, 2, signal.SIGKILL), (rep1, 1, signal.SIGSEGV)):  # killed, then a segfault
-        wait_until(proc, lambda p=path, n=n: generations_complete(p) >= n and bool(workers_of(proc.pid)), f"{n} generations")
-        victim = workers_of(proc.pid)[0]
+    victims, found = [], []
+
+    def ready(path: Path, n: int) -> bool:
+        """n generations in `path`, and the workers alive now (a pool being rebuilt has none for a moment)."""
+        found[:] = [w for w in workers_of(proc.pid) if w.pid not in {v.pid for v in victims}]
+        return generations_complete(path) >= n and bool(found)
+
+    # Killed, then a segfault, each once the replicate has gone on since the last fault: both replicates
+    # evolve at once (executor.replicates_at_once), so replicate 1 is under way before replicate 0 ends.
+    for path, more, sig in ((rep0, 2, signal.SIGKILL), (rep1, 1, signal.SIGSEGV)):
+        n = generations_complete(path) + more
+        wait_until(proc, lambda p=path, n=n: ready(p, n), f"{n} generations")
+        victim = found[0]
         victim.send_signal(sig)
         victims.append(victim)
     assert proc.poll() is None, "the run ended before its workers were killed"
