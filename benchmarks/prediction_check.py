@@ -5,8 +5,8 @@
 paper_table_hours (benchmarks/throughput.py) predicts a run's wall time as the sum over its
 replicates' generations of (serial s + that generation's simulated steps x wall s per step), both
 measured by the benchmark on 2 workers with replicates evolving at once. This script applies the same
-model to the generations RUN_DIR's replicates have completed so far (their evolution files: the steps
-each generation simulated, evolve.simulated_per_generation) and sets it beside the wall time since
+model (throughput.run_seconds) to the generations RUN_DIR's replicates have completed so far (their
+evolution files: the steps each generation simulated, throughput.reference_steps) and sets it beside the wall time since
 STARTED (the run's start, UTC, e.g. 2026-12-22T07:05:00Z), so the model is tested on a run it was not
 fitted on. Run it while the run is going or right after it stops; only completed generations count
 (a generation in flight in each replicate is the error, a few seconds).
@@ -19,20 +19,7 @@ import json
 from datetime import datetime, timezone
 from pathlib import Path
 
-from bipedga import store
-from bipedga.evolve import simulated_per_generation
-from bipedga.rundir import find_replicates
-
-
-def predicted_s(run_dir: Path, serial_s: float, s_per_step: float) -> tuple[float, int, int]:
-    """(predicted wall s, replicate-generations, steps) of the generations RUN_DIR's replicates have completed."""
-    total, generations, steps = 0.0, 0, 0
-    for rep in find_replicates(run_dir):
-        for _, n in simulated_per_generation(store.read_evolution(rep / "evolution.h5")):
-            total += serial_s + n * s_per_step
-            generations += 1
-            steps += n
-    return total, generations, steps
+from benchmarks.throughput import reference_steps, run_seconds
 
 
 def main() -> None:
@@ -47,8 +34,10 @@ def main() -> None:
     t0 = datetime.fromisoformat(args.started.replace("Z", "+00:00"))
     t1 = datetime.fromisoformat(args.until.replace("Z", "+00:00")) if args.until else datetime.now(timezone.utc)
     measured = (t1 - t0).total_seconds()
-    predicted, generations, steps = predicted_s(args.run_dir, bench["serial_s_per_generation"],
-                                                bench["paper_table_s_per_million_steps"] / 1e6)
+    reps, _ = reference_steps(args.run_dir)  # each replicate's steps per completed generation
+    predicted = sum(run_seconds(rep, bench["serial_s_per_generation"], bench["paper_table_s_per_million_steps"] / 1e6)
+                    for rep in reps)
+    generations, steps = sum(map(len, reps)), int(sum(map(sum, reps)))
     print(json.dumps({"run_dir": str(args.run_dir), "replicate_generations": generations, "steps": steps,
                       "measured_s": measured, "predicted_s": predicted, "predicted_over_measured": predicted / measured,
                       "measured_us_per_step": measured / steps * 1e6}))

@@ -235,7 +235,7 @@ def _steps_per_generation(evolution_file: Path, first: int = 0) -> list[float]:
 REFERENCE_RUN = REPO / "results" / "confirmatory" / "c1_decoupled"
 
 
-def _reference_steps(run_dir: Path | None) -> tuple[list[list[float]], str]:
+def reference_steps(run_dir: Path | None) -> tuple[list[list[float]], str]:
     """Steps simulated per generation, per replicate, of a converged run: `run_dir`'s evolution files, else
     the committed fitness.csv tables of REFERENCE_RUN (([], why) when neither has them)."""
     from bipedga.rundir import find_replicates
@@ -252,6 +252,11 @@ def _reference_steps(run_dir: Path | None) -> tuple[list[list[float]], str]:
     return reps, f"{REFERENCE_RUN.relative_to(REPO)} ({len(reps)} replicates, fitness.csv)"
 
 
+def run_seconds(steps_per_generation: list[float], serial_s: float, s_per_step: float) -> float:
+    """The cost model: a run's wall seconds as the sum over its generations of (serial + steps x s per step)."""
+    return sum(serial_s + steps * s_per_step for steps in steps_per_generation)
+
+
 def paper_table_hours(generation_s_2_workers: float, steps_per_generation: float, serial_s: float,
                       run_dir: Path | None) -> dict:
     """An estimate of the paper's table on this machine (PAPER_TABLE, 2 workers):
@@ -266,11 +271,11 @@ def paper_table_hours(generation_s_2_workers: float, steps_per_generation: float
     tables record them), generation 0 and the short-lived early generations included.
     Without either run, the measured generation is taken as every generation, and the source says so.
     """
-    reps, where = _reference_steps(run_dir)
+    reps, where = reference_steps(run_dir)
     per_step = max(generation_s_2_workers - serial_s, 0.0) / steps_per_generation
     t = PAPER_TABLE
     if reps:
-        replicate_s = float(np.mean([sum(serial_s + steps * per_step for steps in rep) for rep in reps]))
+        replicate_s = float(np.mean([run_seconds(rep, serial_s, per_step) for rep in reps]))
         source = f"converged run {where}: its generations' simulated steps at the measured cost per step"
         steps = float(np.mean([np.mean(rep) for rep in reps]))
     else:

@@ -157,9 +157,8 @@ def new_genomes(previous: np.ndarray, genomes: np.ndarray) -> np.ndarray:
 def simulated_per_generation(evolution: store.Evolution) -> list[tuple[int, int]]:
     """(genomes evaluated, steps simulated) of every generation of a stored run, as evolve ran them
     (new_genomes; generation 0 is all evaluated): what each generation cost."""
-    out = []
+    out, n = [], evolution.genomes.shape[1]
     for g in range(evolution.generations):
-        n = evolution.genomes.shape[1]
         new = np.arange(n) if g == 0 else new_genomes(evolution.genomes[g - 1], evolution.genomes[g])
         out.append((len(new), int(evolution.steps[g, new].sum())))
     return out

@@ -415,7 +415,7 @@ def run_together(jobs: Sequence[Callable[[Executor], T]], executor: Executor, th
         return [job(executor) for job in jobs]  # in this thread: Ctrl-C stops the wait at once
     stop = threading.Event()
     shared = _Stoppable(executor, stop)
-    pool = ThreadPoolExecutor(max(1, min(threads, len(jobs))), thread_name_prefix="replicate")
+    pool = ThreadPoolExecutor(min(threads, len(jobs)), thread_name_prefix="replicate")
     futures = [pool.submit(job, shared) for job in jobs]
     try:
         # In slices: the OS may deliver Ctrl-C or SIGTERM to a job's thread, and Python runs the

@@ -110,7 +110,7 @@ def estimate(spec: Spec) -> Estimate:
         # ga.tournament draws an (n, size) int64 array of entrants and gathers their fitness (n <= P).
         Term("tournaments", at_once * 16 * P * spec.ga.tournament_size, ("ga.population", "ga.tournament_size") + each),
         Term("trajectories", (at_once * _TRAJECTORY_COPIES + _WORKER_TRAJECTORY_COPIES * workers) * traj,
-             ("episode.steps",) + (("run.workers",) if workers > 1 or at_once > 1 else ()) + (("run.replicates",) if at_once > 1 else ())),
+             ("episode.steps",) + (each or (("run.workers",) if workers > 1 else ()))),
     )
     return Estimate(traj, evolution, disk, memory)
 
