@@ -603,6 +603,14 @@ def test_unwritable_output_folder(tmp_path, bipedga_exe, spec_file, where):
 # -- bad input: a full disk -----------------------------------------------------------------
 
 
+def assert_one_failed_the_rest_stopped(written: list) -> None:
+    """Replicates evolve at once, so which one meets the full disk first is a race: that one ends
+    "failed", and the run stops the others, which end "interrupted" (or "complete" if they were done)."""
+    statuses = [e.attrs["status"] for e in written]
+    assert "failed" in statuses, statuses
+    assert set(statuses) <= {"failed", "interrupted", "complete"}, statuses
+
+
 @pytest.fixture()
 def small_disk(tmp_path):
     """A 400 KiB tmpfs (root can mount here), unmounted afterwards."""
@@ -622,7 +630,7 @@ def test_full_disk_fails_in_one_line_and_the_run_resumes_when_there_is_room(smal
     line = fails(res, "No space left on device", run_dir)
     assert re.search(r"\.h5: cannot write", line), line  # names the file it could not write
     written = [store.read_evolution(p) for p in sorted(run_dir.glob("replicate-*/evolution.h5"))]
-    assert written and written[-1].attrs["status"] == "failed"
+    assert_one_failed_the_rest_stopped(written)
     assert sum(e.generations for e in written) >= 1
     subprocess.run(["mount", "-o", "remount,size=20m", str(small_disk)], check=True)
     res = run_cli(bipedga_exe, "resume", run_dir)
@@ -642,7 +650,7 @@ def test_file_size_limit_fails_in_one_line_and_the_run_resumes(tmp_path, bipedga
     line = fails(res, "File too large", run_dir)
     assert re.search(r"\.h5: cannot write", line), line
     written = [store.read_evolution(p) for p in sorted(run_dir.glob("replicate-*/evolution.h5"))]
-    assert written and written[-1].attrs["status"] == "failed"
+    assert_one_failed_the_rest_stopped(written)
     res = run_cli(bipedga_exe, "resume", run_dir)
     assert res.returncode == 0, res.stderr
     assert_identical_runs(reference, run_dir)
