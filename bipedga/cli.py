@@ -278,7 +278,7 @@ def sweep(
 
 
 def _sweep_outputs(out: Path, write: bool) -> None:
-    from bipedga import sweep as sw
+    from bipedga import sweep_report as sw
 
     manifest, outcomes, missing = sw.load_outcomes(out)
     console.print(sw.rich_table(manifest, outcomes, f"{out}: champions re-run for {manifest['rerun_steps']} steps"))

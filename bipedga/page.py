@@ -36,7 +36,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
-from bipedga import __version__, analysis
+from bipedga import __version__, analysis, sweep_report
 from bipedga import compare as cp
 from bipedga import sweep as sw
 from bipedga.errors import BipedgaError
@@ -163,7 +163,7 @@ def plan(paths: Sequence[Path]) -> _Plan:
     if sweeps and (len(sweeps) > 1 or runs):
         raise BipedgaError(f"{sweeps[0]}: a sweep's page shows that sweep alone; give its directory by itself")
     if sweeps:
-        manifest, outcomes, missing = sw.load_outcomes(sweeps[0])
+        manifest, outcomes, missing = sweep_report.load_outcomes(sweeps[0])
         done = {p["name"] for p in manifest["points"]
                 if sum(o.point == p["name"] for o in outcomes) == p["replicates"]}
         if not done:
@@ -279,7 +279,7 @@ def _cell(value: Any) -> str:
         return "yes" if value else "no"
     if isinstance(value, float):
         return fmt(value, ".4g")
-    return sw.cell(value) if isinstance(value, list) or value is None else str(value)
+    return sweep_report.cell(value) if isinstance(value, list) or value is None else str(value)
 
 
 def _outcome_colour(name: str) -> str:
@@ -587,14 +587,14 @@ def _sweep_context(the_plan: _Plan, sections: list[dict]) -> dict[str, Any]:
     manifest, outcomes = the_plan.manifest, the_plan.outcomes
     fields, points = manifest["fields"], manifest["points"]
     anchors = {Path(s["dir"]).name: s["anchor"] for s in sections}
-    header, rows = sw.point_rows(fields, points, outcomes)
+    header, rows = sweep_report.point_rows(fields, points, outcomes)
     k = len(fields)
     table = []
     for p, row in zip(points, rows):
         mine = [o.outcome for o in outcomes if o.point == p["name"]]
         table.append({"anchor": anchors.get(p["name"]), "name": p["name"], "values": [show_value(v) for v in row[:k]],
                       "classes": [(_badge(c), mine.count(c)) for c in analysis.OUTCOMES if c in mine],
-                      "numbers": [sw.cell(v) for v in row[k:]], "missing": p["replicates"] - len(mine)})
+                      "numbers": [sweep_report.cell(v) for v in row[k:]], "missing": p["replicates"] - len(mine)})
     cross = None
     if len(fields) == 2 and not any("set" in p for p in points):
         rows_v = list(dict.fromkeys(show_value(p["values"][fields[0]]) for p in points))
@@ -602,11 +602,11 @@ def _sweep_context(the_plan: _Plan, sections: list[dict]) -> dict[str, Any]:
         grid = {(show_value(p["values"][fields[0]]), show_value(p["values"][fields[1]])): t for p, t in zip(points, table)}
         cross = {"rows": rows_v, "cols": cols_v, "cells": [[grid.get((r, c)) for c in cols_v] for r in rows_v]}
     with tempfile.TemporaryDirectory(prefix="bipedga-page-") as tmp:
-        figure = sw.write_figure(Path(tmp), manifest, outcomes).read_bytes()
+        figure = sweep_report.write_figure(Path(tmp), manifest, outcomes).read_bytes()
     # Shown at the size it was drawn for: a PNG at DPI pixels per inch, a screen at 96 (CSS px).
     width = int.from_bytes(figure[16:20], "big") * 96 // DPI
     return {"dir": str(the_plan.sweep), "fields": fields, "rerun_steps": manifest["rerun_steps"],
-            "header": [sw.RICH_HEADERS.get(h, h) for h in header[k:]], "table": table, "cross": cross, "missing": the_plan.missing,
+            "header": [sweep_report.RICH_HEADERS.get(h, h) for h in header[k:]], "table": table, "cross": cross, "missing": the_plan.missing,
             "figure": _data_uri("image/png", figure), "figure_width": width,
             "replicates": sum(p["replicates"] for p in points)}
 

@@ -4,20 +4,17 @@ ordinary run directory, every replicate's champion re-run and classed (analysis.
 A sweep directory holds `sweep.json` (the resolved grid: what a resume must match), one run
 directory per point, named from its values (`actuator.max_torque=30__run.replicates=2`), and in
 each replicate directory a `rerun.json` with the champion's re-run outcome. `sweep.csv`,
-`sweep.md`, `sweep-replicates.csv` and `sweep.png` are made from those files alone, so a resumed
-sweep writes them exactly as an uninterrupted one.
+`sweep.md`, `sweep-replicates.csv` and `sweep.png` are made from those files alone (bipedga.sweep_report),
+so a resumed sweep writes them exactly as an uninterrupted one.
 
 `run_sweep` never prints: it reports progress to a callback.
 """
 
 from __future__ import annotations
 
-import csv
 import json
-import math
 import os
 import shutil
-import statistics
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -41,7 +38,7 @@ from bipedga.evolve import (
 from bipedga.executor import Executor, run_together
 from bipedga.limits import check_resources
 from bipedga.spec import Spec, spec_from_text, upper_bound
-from bipedga.sweepfile import FORMAT, MAX_POINTS, Point, Sweep, check_point_dir, show_value
+from bipedga.sweepfile import FORMAT, MAX_POINTS, Point, Sweep, check_point_dir
 
 MANIFEST = "sweep.json"
 RERUN_FILE = "rerun.json"
@@ -55,13 +52,32 @@ def _write_json(path: Path, data: Any) -> None:
         raise BipedgaError(f"{path}: cannot write: {exc.strerror or exc}") from None
 
 
-def _read_json(path: Path, what: str) -> Any:
+def read_json(path: Path, what: str) -> Any:
     try:
         return json.loads(path.read_text())
     except FileNotFoundError:
         raise BipedgaError(f"{path}: missing ({what})") from None
     except (OSError, ValueError) as exc:
         raise BipedgaError(f"{path}: unreadable {what} ({exc})") from None
+
+
+def check_manifest_points(manifest: Any, path: Path) -> None:
+    """Refuse a manifest whose points are not directories inside the sweep or claim more replicates than a run
+    can have: a sweep.json is a file like any other, and its names become paths that are read."""
+    points = manifest.get("points") if isinstance(manifest, dict) else None
+    if not isinstance(points, list) or len(points) > MAX_POINTS or not all(isinstance(p, dict) for p in points):
+        raise BipedgaError(f"{path}: not a bipedga sweep manifest (points must be a list of at most {MAX_POINTS} points)")
+    most = upper_bound("run.replicates")
+    for p in points:
+        check_point_dir(p.get("name"), f"{path}: point")
+        n = p.get("replicates")
+        if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= most:
+            raise BipedgaError(f"{path}: point {p['name']!r} claims {_short_repr(n)} replicates (1 to {most})")
+
+
+def _short_repr(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:30] + "..."
 
 
 def is_sweep_dir(path: Path) -> bool:
@@ -80,7 +96,7 @@ def check_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> Non
     if resume:
         if not is_sweep_dir(out):
             raise BipedgaError(f"{out}: no sweep to resume ({MANIFEST} missing)")
-        _check_same_sweep(sweep, out, _read_json(out / MANIFEST, "sweep manifest"))
+        _check_same_sweep(sweep, out, read_json(out / MANIFEST, "sweep manifest"))
     elif occupied:
         if not overwrite:
             raise BipedgaError(f"{out}: sweep directory exists; pass --overwrite to replace it or --resume to continue it")
@@ -92,7 +108,7 @@ def check_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> Non
 
 
 def _check_same_sweep(sweep: Sweep, out: Path, stored: dict) -> None:
-    _check_manifest_points(stored, out / MANIFEST)
+    check_manifest_points(stored, out / MANIFEST)
     new = sweep.manifest()
     if stored.get("format") != FORMAT:
         raise BipedgaError(f"{out / MANIFEST}: not a bipedga sweep manifest")
@@ -238,7 +254,7 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
         on_generation(p, r, summary.generations)
         saved = rep_dir / RERUN_FILE
         if resume and saved.is_file():
-            data = _read_json(saved, "re-run outcome")
+            data = read_json(saved, "re-run outcome")
         else:
             champ = store.read_champion(rep_dir / "best.h5", with_trajectory=False)
             # Re-run in the world the champion was scored in (its file's spec: under
@@ -263,153 +279,3 @@ def run_sweep(sweep: Sweep, out: Path, executor: Executor, progress: Callable[[S
                                 data["first_walker_generation"])
 
     return run_together([partial(job, p, r) for p, r in jobs], executor, threads)
-
-
-# -- the tables ----------------------------------------------------------------------------------------
-COUNT_COLUMNS = {"walker": "walkers", "stepper": "steppers", "faller": "fallers", "stander": "standers",
-                 "twister": "twisters", "airborne": "airborne", "unstable": "unstable"}
-MEDIAN_COLUMNS = ("median_best_fitness", "median_rerun_distance", "median_first_walker_generation")
-REPLICATE_COLUMNS = ("point", "replicate", "outcome", "best_fitness", "rerun_distance", "rerun_steps", "stop_reason",
-                     "touchdowns_left", "touchdowns_right", "alternations", "first_walker_generation")
-
-
-def _median(values: list[float]) -> float | None:
-    return float(statistics.median(values)) if values else None
-
-
-def point_rows(fields: list[str], points: list[dict], outcomes: list[ReplicateOutcome]) -> tuple[list[str], list[list]]:
-    """The sweep table: one row per point (`points` as in the manifest), the swept fields then the counts and medians."""
-    header = fields + ["replicates"] + list(COUNT_COLUMNS.values()) + list(MEDIAN_COLUMNS)
-    rows = []
-    for p in points:
-        mine = [o for o in outcomes if o.point == p["name"]]
-        counts = [sum(o.outcome == c for o in mine) for c in COUNT_COLUMNS]
-        first = [o.first_walker_generation for o in mine if o.first_walker_generation is not None]
-        rows.append([p["values"][k] for k in fields] + [len(mine)] + counts
-                    + [_median([o.best_fitness for o in mine]), _median([o.rerun_distance for o in mine]), _median(first)])
-    return header, rows
-
-
-def replicate_rows(fields: list[str], points: list[dict], outcomes: list[ReplicateOutcome]) -> tuple[list[str], list[list]]:
-    values = {p["name"]: p["values"] for p in points}
-    header = ["point"] + fields + list(REPLICATE_COLUMNS[1:])
-    rows = [[o.point] + [values[o.point][k] for k in fields] + [getattr(o, c) for c in REPLICATE_COLUMNS[1:]] for o in outcomes]
-    return header, rows
-
-
-def cell(value: Any, spec: str = ".3f") -> str:
-    """A table cell for people: lists as [a, b], floats rounded, None as empty."""
-    if value is None:
-        return ""
-    if isinstance(value, float):
-        return f"{value:{spec}}" if math.isfinite(value) else "n/a"
-    if isinstance(value, list):
-        return "[" + ", ".join(cell(v, ".4g") for v in value) + "]"
-    return str(value)
-
-
-def _csv_cell(value: Any) -> Any:
-    if value is None:
-        return ""
-    if isinstance(value, list):
-        return json.dumps(value)
-    return repr(value) if isinstance(value, float) else value
-
-
-def _check_manifest_points(manifest: Any, path: Path) -> None:
-    """Refuse a manifest whose points are not directories inside the sweep or claim more replicates than a run
-    can have: a sweep.json is a file like any other, and its names become paths that are read."""
-    points = manifest.get("points") if isinstance(manifest, dict) else None
-    if not isinstance(points, list) or len(points) > MAX_POINTS or not all(isinstance(p, dict) for p in points):
-        raise BipedgaError(f"{path}: not a bipedga sweep manifest (points must be a list of at most {MAX_POINTS} points)")
-    most = upper_bound("run.replicates")
-    for p in points:
-        check_point_dir(p.get("name"), f"{path}: point")
-        n = p.get("replicates")
-        if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= most:
-            raise BipedgaError(f"{path}: point {p['name']!r} claims {_short_repr(n)} replicates (1 to {most})")
-
-
-def _short_repr(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) <= 40 else text[:30] + "..."
-
-
-def load_outcomes(out: Path) -> tuple[dict, list[ReplicateOutcome], int]:
-    """A sweep directory's manifest, the outcomes of its finished replicates, and how many are not finished."""
-    out = Path(out)
-    manifest = _read_json(out / MANIFEST, "sweep manifest")
-    _check_manifest_points(manifest, out / MANIFEST)
-    outcomes, missing = [], 0
-    for p in manifest["points"]:
-        for r in range(p["replicates"]):
-            path = replicate_dir(out / p["name"], r) / RERUN_FILE
-            if not path.is_file():
-                missing += 1
-                continue
-            d = _read_json(path, "re-run outcome")
-            outcomes.append(ReplicateOutcome(p["name"], r, **{k: d[k] for k in REPLICATE_COLUMNS[2:]}))
-    return manifest, outcomes, missing
-
-
-def write_tables(out: Path, manifest: dict, outcomes: list[ReplicateOutcome]) -> list[Path]:
-    """sweep.csv, sweep.md and sweep-replicates.csv in the sweep directory."""
-    out = Path(out)
-    fields, points = manifest["fields"], manifest["points"]
-    header, rows = point_rows(fields, points, outcomes)
-    rheader, rrows = replicate_rows(fields, points, outcomes)
-    paths = [out / "sweep.csv", out / "sweep-replicates.csv", out / "sweep.md"]
-    try:
-        for path, (h, body) in zip(paths, ((header, rows), (rheader, rrows))):
-            with path.open("w", newline="") as f:
-                w = csv.writer(f)
-                w.writerow(h)
-                w.writerows([[_csv_cell(v) for v in row] for row in body])
-        md = [f"# Sweep: {', '.join(fields)}", "",
-              f"Each replicate's champion re-run for {manifest['rerun_steps']} steps and classed (bipedga.analysis.outcome). "
-              "Medians over the point's replicates; median_first_walker_generation over those whose stored champion ever "
-              "passed the stable-walker test.", "",
-              "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-        k = len(fields)
-        md += ["| " + " | ".join(c.replace("|", "\\|") for c in [show_value(v) for v in row[:k]] + [cell(v) for v in row[k:]]) + " |"
-               for row in rows]
-        paths[2].write_text("\n".join(md) + "\n")
-    except OSError as exc:
-        raise BipedgaError(f"{out}: cannot write the sweep tables: {exc.strerror or exc}") from None
-    return paths
-
-
-RICH_HEADERS = {"median_best_fitness": "median best (ul)", "median_rerun_distance": "median re-run (ul)",
-                "median_first_walker_generation": "median first walker gen."}
-
-
-def rich_table(manifest: dict, outcomes: list[ReplicateOutcome], title: str):
-    from rich.table import Table
-
-    header, rows = point_rows(manifest["fields"], manifest["points"], outcomes)
-    table = Table(title=title)
-    k = len(manifest["fields"])
-    for h in header:
-        table.add_column(RICH_HEADERS.get(h, h), justify="right")
-    for row in rows:
-        table.add_row(*[show_value(v) for v in row[:k]], *(cell(v) for v in row[k:]))
-    return table
-
-
-
-def write_figure(out: Path, manifest: dict, outcomes: list[ReplicateOutcome]) -> Path:
-    """sweep.png: the outcome classes per point (plots.sweep_figure)."""
-    from bipedga.plots import save_figure, sweep_figure
-
-    fields = manifest["fields"]
-    if all("set" in p for p in manifest["points"]):  # a points: sweep: each bar names what its point changed
-        labels = [[f"{k.rsplit('.', 1)[-1]}={show_value(p['values'][k])}" for k in p["set"]] or ["base"]
-                  for p in manifest["points"]]
-        fields = ["setting (all others the base's)"]
-    else:
-        labels = [[show_value(p["values"][k]) for k in fields] for p in manifest["points"]]
-    counts = [{c: sum(o.point == p["name"] and o.outcome == c for o in outcomes) for c in analysis.OUTCOMES}
-              for p in manifest["points"]]
-    n = sum(p["replicates"] for p in manifest["points"])
-    title = f"{len(outcomes)} of {n} replicates, champions re-run for {manifest['rerun_steps']} steps"
-    return save_figure(sweep_figure(fields, labels, counts, title), Path(out) / "sweep.png")
