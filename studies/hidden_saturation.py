@@ -17,6 +17,7 @@ import sys
 import numpy as np
 
 from bipedga import store
+from bipedga.rundir import evaluation_trajectory
 from bipedga.spec import spec_from_text
 from studies.walker_check import champions  # this folder's champion-file finder
 
@@ -33,8 +34,9 @@ def main() -> None:
     print("champion,steps,saturated_q1,saturated_q2,saturated_q3,saturated_q4,swing_q1,swing_q4")
     for path in champions(sys.argv[1:]):
         champ = store.read_champion(path)
-        take_over = spec_from_text(champ.spec_text).episode.initial_command_steps  # the networks drive from here
-        h = champ.trajectory["hidden"]
+        spec = spec_from_text(champ.spec_text, source=str(path))
+        take_over = spec.episode.initial_command_steps  # the networks drive from here
+        h = evaluation_trajectory(champ, spec)["hidden"]  # committed champions keep no trajectory: re-made, checked
         qs = quarters(h, take_over)
         sat = [float(np.mean(np.abs(h[a:b]) > SATURATED)) for a, b in qs]
         swing = [float(np.mean(np.std(h[a:b], axis=0))) for a, b in (qs[0], qs[-1])]

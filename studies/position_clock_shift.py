@@ -15,14 +15,12 @@ loop (bipedga/reference.py, the compiled loop's oracle, bit for bit): as stored,
 from __future__ import annotations
 
 import argparse
-import csv
-import sys
 
 import numpy as np
 
 from bipedga import reference as loop_oracle  # the reference loop, whose inputs pass through InputBuffer.fill
 from studies.position_input_scaling import global_sensing_champions  # the global-sensing champion finder
-from studies.walker_check import check, write_csv  # the independent walker test and CSV writer
+from studies.walker_check import check, stream_csv  # the independent walker test and CSV printer
 
 COLUMNS = ["champion", "inputs", "stop", "steps", "waist_travel", "walks"]
 
@@ -60,26 +58,22 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=5000)
     ap.add_argument("--csv")
     args = ap.parse_args()
-    out = csv.DictWriter(sys.stdout, COLUMNS)
-    out.writeheader()
-    rows = []
-    for path, champ, spec in global_sensing_champions(args.paths):
-        start = (spec.episode.steps if args.from_step is None else args.from_step) - spec.episode.initial_command_steps
+    stream_csv(shifted_runs(args.paths, args.from_step, args.steps), COLUMNS, args.csv)
+
+
+def shifted_runs(paths: list[str], from_step: int | None, steps: int):
+    """Each global-sensing champion re-run as stored and with its positions shifted, one row each."""
+    for path, champ, spec in global_sensing_champions(paths):
+        start = (spec.episode.steps if from_step is None else from_step) - spec.episode.initial_command_steps
         for label in ("as stored", f"shifted from step {start + spec.episode.initial_command_steps}"):
             if label == "as stored":
-                r = loop_oracle.evaluate(spec, champ.genome, record=True, steps=args.steps)
+                r = loop_oracle.evaluate(spec, champ.genome, record=True, steps=steps)
             else:
                 with ShiftedPositions(start):
-                    r = loop_oracle.evaluate(spec, champ.genome, record=True, steps=args.steps)
+                    r = loop_oracle.evaluate(spec, champ.genome, record=True, steps=steps)
             travel = float(r.trajectory["waist_position"][-1, 0] - r.trajectory["waist_position"][0, 0])
-            row = {"champion": str(path), "inputs": label, "stop": r.stop_name, "steps": int(r.steps),
-                   "waist_travel": round(travel, 2), "walks": check(r.trajectory, r.stop_name, args.steps)[0]}
-            rows.append(row)
-            out.writerow(row)
-            sys.stdout.flush()
-    if args.csv and rows:
-        write_csv(args.csv, rows, COLUMNS)
-
+            yield {"champion": str(path), "inputs": label, "stop": r.stop_name, "steps": int(r.steps),
+                   "waist_travel": round(travel, 2), "walks": check(r.trajectory, r.stop_name, steps)[0]}
 
 if __name__ == "__main__":
     main()

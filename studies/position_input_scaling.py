@@ -15,13 +15,12 @@ that travel.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 
 from bipedga import episode
 from bipedga.spec import spec_from_text
 from bipedga.store import read_champion
-from studies.walker_check import champions, write_csv  # this folder's champion-file finder and CSV writer
+from studies.walker_check import champions, stream_csv  # this folder's champion-file finder and CSV printer
 
 COLUMNS = ["champion", "scale", "stop", "steps", "waist_travel", "scaled_travel", "fitness"]
 
@@ -45,24 +44,20 @@ def main() -> None:
     ap.add_argument("--csv")
     args = ap.parse_args()
     scales = [float(s) for s in args.scales.split(",")]
-    out = csv.DictWriter(sys.stdout, COLUMNS)
-    out.writeheader()
-    rows = []
-    for path, champ, spec in global_sensing_champions(args.paths):
+    stream_csv(scaled_runs(args.paths, scales, args.steps), COLUMNS, args.csv)
+
+
+def scaled_runs(paths: list[str], scales: list[float], steps: int):
+    """Each global-sensing champion re-run at each position scale, one row each."""
+    for path, champ, spec in global_sensing_champions(paths):
         base = spec.network.position_input_scale
         for s in scales:
             r = episode.evaluate(spec.with_overrides(network={"position_input_scale": base * s}), champ.genome,
-                                 record=True, steps=args.steps)
+                                 record=True, steps=steps)
             travel = float(r.trajectory["waist_position"][-1, 0] - r.trajectory["waist_position"][0, 0])
-            row = {"champion": str(path), "scale": s, "stop": r.stop_name, "steps": int(r.steps),
+            yield {"champion": str(path), "scale": s, "stop": r.stop_name, "steps": int(r.steps),
                    "waist_travel": round(travel, 2), "scaled_travel": round(s * travel, 2),
                    "fitness": round(float(r.fitness), 2)}
-            rows.append(row)
-            out.writerow(row)
-            sys.stdout.flush()
-    if args.csv and rows:
-        write_csv(args.csv, rows, COLUMNS)
-
 
 if __name__ == "__main__":
     main()

@@ -13,15 +13,14 @@ ratio near 1 is a steady gait; near 2, the gait doubles its speed at the end.
 from __future__ import annotations
 
 import argparse
-import csv
-import sys
 
 import numpy as np
 
 from bipedga.episode import STOP_REASONS
+from bipedga.rundir import evaluation_trajectory
 from bipedga.spec import spec_from_text
 from bipedga.store import read_champion
-from studies.walker_check import champions, write_csv  # this folder's champion-file finder and CSV writer
+from studies.walker_check import champions, stream_csv  # this folder's champion-file finder and CSV printer
 
 COLUMNS = ["champion", "controller", "steps", "stop", "last_window", "median_window", "ratio"]
 
@@ -32,14 +31,16 @@ def main() -> None:
     ap.add_argument("--window", type=int, default=200)
     ap.add_argument("--csv")
     args = ap.parse_args()
-    w = args.window
-    out = csv.DictWriter(sys.stdout, COLUMNS)
-    out.writeheader()
-    rows = []
-    for path in champions(args.paths):
-        champ = read_champion(path, with_trajectory=True)
+    stream_csv(sprint_rows(args.paths, args.window), COLUMNS, args.csv)
+
+
+def sprint_rows(paths: list[str], w: int):
+    """Each champion's forward travel over its last window against its median window."""
+    for path in champions(paths):
+        champ = read_champion(path)
         spec = spec_from_text(champ.spec_text, source=str(path))
-        x = champ.trajectory["waist_position"][:, 0]
+        # Committed champions keep no trajectory (a re-run re-makes it bit for bit, checked on the way).
+        x = evaluation_trajectory(champ, spec)["waist_position"][:, 0]
         n, full = len(x), spec.episode.steps
         row = {"champion": str(path), "controller": spec.controller, "steps": n, "stop": STOP_REASONS[champ.stop_reason]}
         if n == full and n >= 4 * w:
@@ -47,11 +48,7 @@ def main() -> None:
             median = float(np.median([x[a + w] - x[a] for a in range(w, n - 1 - w, w)]))
             row |= {"last_window": round(last, 3), "median_window": round(median, 3),
                     "ratio": round(last / median, 2) if median > 0 else ""}
-        rows.append(row)
-        out.writerow(row)
-    if args.csv and rows:
-        write_csv(args.csv, rows, COLUMNS)
-
+        yield row
 
 if __name__ == "__main__":
     main()

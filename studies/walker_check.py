@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -81,6 +82,21 @@ def write_csv(path, rows: list[dict], columns: list[str] | None = None) -> None:
         w = csv.DictWriter(f, fieldnames=columns or list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+
+
+def stream_csv(rows: Iterable[dict], columns: list[str], path: str | None = None) -> list[dict]:
+    """Print each row to stdout as CSV as soon as it is made (a long study shows its progress and a
+    killed one keeps what it printed), then write them all to `path` if given."""
+    out = csv.DictWriter(sys.stdout, columns)
+    out.writeheader()
+    done = []
+    for row in rows:
+        done.append(row)
+        out.writerow(row)
+        sys.stdout.flush()
+    if path and done:
+        write_csv(path, done, columns)
+    return done
 
 
 def champions(paths: list[str]) -> list[Path]:
