@@ -193,6 +193,8 @@ def report(root: Path) -> str:
                              f"H {med([r['heading_error'] for r in fs])} rad, drift {med([r['drift'] for r in fs])} ul/ul")
         if rows[5] and f3:
             lines.append(f"- arm 5 against arm 3 (secondary): {mw([r['heading_error'] for r in f5], [r['heading_error'] for r in f3], 'less')}")
+    else:
+        lines.append("Arms 3-5 not run yet.")
     lines += ["", "## Claim 3: each choice reversed (decoupled, 150 generations)", "",
               "| arm | reversal | walkers | against arm 1 at generation 150 | Fisher p (Holm) |", "|---|---|---|---|---|"]
     cx = sum(bool(r["walker_5000"]) for r in control)
