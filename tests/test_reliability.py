@@ -377,6 +377,14 @@ def test_killed_and_crashed_workers_are_replaced_with_identical_results(tmp_path
     assert_identical_runs(reference, run_dir)
 
 
+def assert_one_failed_the_rest_stopped(written: list) -> None:
+    """Replicates evolve at once, so which one meets the full disk first is a race: that one ends
+    "failed", and the run stops the others, which end "interrupted" (or "complete" if they were done)."""
+    statuses = [e.attrs["status"] for e in written]
+    assert "failed" in statuses, statuses
+    assert set(statuses) <= {"failed", "interrupted", "complete"}, statuses
+
+
 def test_a_worker_that_keeps_dying_ends_the_run_with_its_generations_intact(tmp_path, bipedga_exe, spec_file, reference):
     run_dir = tmp_path / "run"
     rep0 = run_dir / "replicate-00" / "evolution.h5"
@@ -390,8 +398,10 @@ def test_a_worker_that_keeps_dying_ends_the_run_with_its_generations_intact(tmp_
                 pass
         time.sleep(0.01)
     fails(finish(proc), "worker processes died 4 times in a row", "finished generations are saved")
-    evo = store.read_evolution(rep0)
-    assert evo.attrs["status"] == "failed" and evo.generations >= 2
+    # Both replicates evolve at once: the one waiting on the pool when it gives up ends "failed", one
+    # between hand-offs is stopped at its next ("interrupted"); which is which is a race.
+    assert_one_failed_the_rest_stopped([store.read_evolution(p) for p in sorted(run_dir.glob("replicate-*/evolution.h5"))])
+    assert store.read_evolution(rep0).generations >= 2
     res = run_cli(bipedga_exe, "resume", run_dir)
     assert res.returncode == 0, res.stderr
     assert_identical_runs(reference, run_dir)
@@ -601,14 +611,6 @@ def test_unwritable_output_folder(tmp_path, bipedga_exe, spec_file, where):
 
 
 # -- bad input: a full disk -----------------------------------------------------------------
-
-
-def assert_one_failed_the_rest_stopped(written: list) -> None:
-    """Replicates evolve at once, so which one meets the full disk first is a race: that one ends
-    "failed", and the run stops the others, which end "interrupted" (or "complete" if they were done)."""
-    statuses = [e.attrs["status"] for e in written]
-    assert "failed" in statuses, statuses
-    assert set(statuses) <= {"failed", "interrupted", "complete"}, statuses
 
 
 @pytest.fixture()
