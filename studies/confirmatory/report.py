@@ -109,18 +109,45 @@ def holm(pvalues: list[float]) -> list[float]:
     return out
 
 
-def classify_all(root: Path, workers: int) -> None:
+def _raw(path: Path) -> dict[str, dict]:
+    """A CSV file's rows as written (strings), by their champion column."""
+    if not path.is_file():
+        return {}
+    with open(path, newline="") as fh:
+        return {r["champion"]: r for r in csv.DictReader(fh)}
+
+
+def _same_champion(row: dict, path: Path) -> bool:
+    """True when a classes.csv row was made from this champion file as it is now (same file, replicate, fitness)."""
+    champ = read_champion(path, with_trajectory=False)
+    return row.get("replicate") == str(champ.replicate) and row.get("fitness") == repr(champ.fitness)
+
+
+def classify_all(root: Path, workers: int, only_new: bool = False) -> None:
+    """Class every committed champion (section 4) into ARM/classes.csv. With `only_new`, a champion whose row is
+    already there, made from the same file, keeps it (the classes are deterministic re-runs: re-making a row gives
+    the same row), so a newly harvested group costs its own re-runs only."""
     jobs: list[tuple[Path, Path]] = []
+    kept: dict[Path, dict] = {}
     for _, (name, _) in ARMS.items():
-        jobs += [(root / name, p) for p in sorted((root / name).glob("replicate-*/best.h5"))]
+        old = _raw(root / name / "classes.csv") if only_new else {}
+        for p in sorted((root / name).glob("replicate-*/best.h5")):
+            if str(p) in old and _same_champion(old[str(p)], p):
+                kept[p] = old[str(p)]
+            else:
+                jobs.append((root / name, p))
     control = sorted((root / ARMS[1][0]).glob("replicate-*/generation-150.h5"))
+    old_control = _raw(root / ARMS[1][0] / "control_generation150.csv") if only_new else {}
+    new_control = [p for p in control if str(p) not in old_control]
     with ProcessPoolExecutor(workers) as pool:
-        rows = list(pool.map(classify, [p for _, p in jobs]))
-        control_rows = list(pool.map(control_row, control))
+        made = dict(zip([p for _, p in jobs], pool.map(classify, [p for _, p in jobs])))
+        made_control = dict(zip(new_control, pool.map(control_row, new_control)))
+    rows = kept | made
     for _, (name, _) in ARMS.items():
-        mine = [r for (d, _), r in zip(jobs, rows) if d.name == name]
+        mine = [rows[p] for p in sorted(rows) if p.parent.parent.name == name]
         _write(root / name / "classes.csv", mine)
-    _write(root / ARMS[1][0] / "control_generation150.csv", control_rows)
+    _write(root / ARMS[1][0] / "control_generation150.csv",
+           [made_control.get(p) or old_control[str(p)] for p in control])
 
 
 def report(root: Path) -> str:
@@ -273,6 +300,8 @@ def main() -> None:
     ap.add_argument("root", nargs="?", type=Path, default=Path("results/confirmatory"))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--from-csv", action="store_true", help="write REPORT.md from the classes.csv files already made")
+    ap.add_argument("--only-new", action="store_true",
+                    help="class only the champions without a row in their arm's classes.csv (the default re-makes every row)")
     args = ap.parse_args()
     for k, (name, _) in ARMS.items():  # every committed arm must still be the arm the protocol names
         if (args.root / name / "spec.yaml").is_file():
@@ -280,7 +309,7 @@ def main() -> None:
             if found != HASHES[k]:
                 raise SystemExit(f"{args.root / name / 'spec.yaml'}: science hash {found}, the protocol's arm {k} is {HASHES[k]}")
     if not args.from_csv:
-        classify_all(args.root, args.workers)
+        classify_all(args.root, args.workers, args.only_new)
     (args.root / "REPORT.md").write_text(report(args.root))
     print(f"wrote {args.root / 'REPORT.md'}")
 
