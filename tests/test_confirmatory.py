@@ -109,3 +109,23 @@ def test_harvest_copies_complete_replicates_without_their_trajectory(tmp_path, b
             table = list(csv.DictReader(fh))
         assert float(table[-1]["best"]) == made.fitness
     assert load_spec(out / "spec.yaml") == load_spec(run / "spec.yaml")
+
+
+def test_only_new_keeps_the_rows_of_champions_already_classed_and_only_those(tmp_path):
+    """report --only-new: a committed champion whose classes.csv row was made from the same file keeps it, byte for
+    byte; a row that names another fitness (the file changed since) is not the same champion's."""
+    arm = tmp_path / "c1_decoupled" / "replicate-00"
+    arm.mkdir(parents=True)
+    source = REPO / "results" / "confirmatory" / "c1_decoupled"
+    (arm / "best.h5").write_bytes((source / "replicate-00" / "best.h5").read_bytes())
+    with open(source / "classes.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    # A marker no re-run can make (20 twins at most): it survives only if the row is kept, not re-made.
+    row = dict(rows[0], champion=str(arm / "best.h5"), twins_walking="999")
+    _rows(tmp_path / "c1_decoupled" / "classes.csv", [row])
+    before = (tmp_path / "c1_decoupled" / "classes.csv").read_bytes()
+    report.classify_all(tmp_path, workers=1, only_new=True)  # nothing to re-run: the one champion has its row
+    assert (tmp_path / "c1_decoupled" / "classes.csv").read_bytes() == before
+    assert report._same_champion(row, arm / "best.h5")
+    assert not report._same_champion(dict(row, fitness=repr(float(row["fitness"]) + 1e-12)), arm / "best.h5")
+    assert not report._same_champion(dict(row, replicate="1"), arm / "best.h5")
