@@ -291,6 +291,54 @@ def _sweep_outputs(out: Path, write: bool) -> None:
 
 
 @app.command()
+def status(
+    run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="A run directory (or a sweep directory), running or not."),
+) -> None:
+    """How far a run has got: each replicate's state, generations, best fitness so far and last write; what to run next."""
+    from bipedga import sweep as sw
+    from bipedga.rundir import run_state
+
+    if sw.is_sweep_dir(run_dir):
+        manifest = sw.read_json(run_dir / sw.MANIFEST, "sweep manifest")
+        sw.check_manifest_points(manifest, run_dir / sw.MANIFEST)
+        dirs = [(p["name"], run_dir / p["name"]) for p in manifest["points"]]
+    else:
+        dirs = [("", run_dir)]
+    rows, states = [], []
+    for point, d in dirs:
+        spec, mine = run_state(d)
+        rows += [(point, s) for s in mine]
+        states += mine
+    table = Table(title=f"{run_dir}: {spec.name if len(dirs) == 1 else f'sweep of {len(dirs)} points'}")
+    for h in (["point"] if len(dirs) > 1 else []) + ["replicate", "state", "generations", "best fitness (ul)", "last written"]:
+        table.add_column(h, justify="left" if h in ("point", "state") else "right")
+    colour = {"complete": "green", "running": "cyan", "failed": "red", "not started": "dim"}
+    for point, s in rows:
+        when = "" if s.age is None else f"{_duration(s.age)} ago"
+        best = "" if s.best_fitness is None else f"{s.best_fitness:.3f}"
+        state = f"[{colour.get(s.status, 'yellow')}]{s.status}[/]"
+        table.add_row(*([escape(point)] if len(dirs) > 1 else []), str(s.replicate), state, f"{s.generations} / {s.planned}", best, when)
+    console.print(table)
+    done, planned = sum(s.generations for s in states), sum(s.planned for s in states)
+    console.print(f"{done} of {planned} generations ({100 * done / planned:.0f} %); "
+                  f"{sum(s.status == 'complete' for s in states)} of {len(states)} replicates complete", highlight=False)
+    if any(s.status == "running" for s in states):
+        console.print("an evolve is writing this run now", highlight=False)
+    elif any(s.status != "complete" for s in states):
+        again = f"bipedga sweep SWEEP.yaml --out {run_dir} --resume" if len(dirs) > 1 else f"bipedga resume {run_dir}"
+        console.print(f"continue with: {escape(again)}", highlight=False)
+
+
+def _duration(seconds: float) -> str:
+    """A short age: 45 s, 12 min, 3.4 h, 2.0 d."""
+    if seconds < 90:
+        return f"{max(0, seconds):.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h" if seconds < 172800 else f"{seconds / 86400:.1f} d"
+
+
+@app.command()
 def replay(
     champion: Path = typer.Argument(..., metavar="CHAMPION.h5", help="A champion file (best.h5, or a replay's --out file)."),
     steps: Optional[int] = typer.Option(None, "--steps", "-n", help="Steps to re-run (default: as evaluated; the paper used 5000)."),

@@ -1,4 +1,5 @@
-"""Reading run directories: each replicate's champion and evolution, and the champion's evaluation trajectory.
+"""Reading run directories: each replicate's champion and evolution, the champion's evaluation trajectory, and
+how far each replicate has got (`run_state`, for `bipedga status`).
 
 A champion file kept in results/ holds the genome, the spec, the fitness and the stop, not the
 trajectory: that is derived data, which `evaluation_trajectory` re-makes by re-running the stored
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import time
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -21,7 +23,7 @@ from bipedga.analysis import GaitAnalysis, analyse
 from bipedga.episode import STOP_REASONS
 from bipedga.errors import BipedgaError
 from bipedga.replay import check_reproduces, load_champion, replay
-from bipedga.spec import Spec
+from bipedga.spec import Spec, load_spec
 
 
 def cache_dir() -> Path:
@@ -138,3 +140,46 @@ def load_run(run_dir: Path, steps: int | None = None, progress=None, champions_o
 def best_replicate(runs: list[ReplicateRun]) -> ReplicateRun:
     """The replicate whose champion had the highest evaluated fitness (first on ties), as `evolve` picks it."""
     return max(runs, key=lambda r: r.champion.fitness)
+
+
+@dataclass
+class ReplicateState:
+    """How far one replicate of a run directory has got, read from its evolution file alone (nothing is re-run)."""
+
+    replicate: int
+    status: str  # STATES
+    generations: int  # complete generations
+    planned: int  # the spec's ga.generations
+    best_fitness: float | None  # the champion's evaluated fitness so far (ul)
+    age: float | None  # seconds since the evolution file was last written
+
+
+#: What `run_state` calls a replicate; "stopped" is a file left "running" by an evolve that no longer
+#: holds its lock (killed, or its machine went down): like "interrupted", it resumes.
+STATES = ("complete", "running", "stopped", "interrupted", "failed", "not started")
+
+
+def run_state(run_dir: Path) -> tuple[Spec, list[ReplicateState]]:
+    """The stored spec of a run directory and the state of each of its planned replicates.
+
+    Safe beside a running evolve: an evolution file is renamed over whole at each generation, and
+    its writer's lock is only tested (store.in_use), never taken.
+    """
+    run_dir = Path(run_dir)
+    if not (run_dir / "spec.yaml").is_file():
+        raise BipedgaError(f"{run_dir}: not a run directory (no spec.yaml, as `bipedga evolve` writes)")
+    spec = load_spec(run_dir / "spec.yaml", origin="stored")
+    states = []
+    for r in range(spec.run.replicates):
+        path = run_dir / f"replicate-{r:02d}" / "evolution.h5"
+        if not path.is_file():
+            states.append(ReplicateState(r, "not started", 0, spec.ga.generations, None, None))
+            continue
+        age = time.time() - path.stat().st_mtime
+        ev = store.read_evolution(path)
+        status = str(ev.attrs.get("status", "running"))
+        if status == "running" and not store.in_use(path):
+            status = "stopped"
+        best = float(ev.champion_fitness[-1]) if ev.generations else None
+        states.append(ReplicateState(r, status, ev.generations, spec.ga.generations, best, age))
+    return spec, states

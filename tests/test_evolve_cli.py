@@ -507,3 +507,35 @@ def test_a_replicate_outside_the_spec_is_refused_in_one_line(bipedga_exe, repo, 
     res = run_cli(bipedga_exe, "evolve", str(repo / "experiments" / "smoke.yaml"), "--out", str(tmp_path / "r"), "--replicate", "2")
     assert res.returncode == 1 and not (tmp_path / "r").exists()
     assert error_lines(res) == ["error: --replicate 2: the spec has replicates 0-1 (run.replicates 2)"]
+
+
+def test_status_says_how_far_each_replicate_has_got_and_what_to_run_next(runs, bipedga_exe, tmp_path):
+    res = run_cli(bipedga_exe, "status", str(runs[1]))
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.count("complete") >= 2 and "6 of 6 generations (100 %); 2 of 2 replicates complete" in res.stdout
+    assert "continue with" not in res.stdout
+    run = tmp_path / "run"
+    shutil.copytree(runs[1], run)
+    shutil.rmtree(run / "replicate-01")
+    evo = run / "replicate-00" / "evolution.h5"
+    with h5py.File(evo, "r+") as f:  # as a killed evolve leaves it: "running", with no process holding its lock
+        f.attrs["status"] = "running"
+    before = snapshot(run)
+    res = run_cli(bipedga_exe, "status", str(run))
+    assert res.returncode == 0, res.stderr
+    assert "stopped" in res.stdout and "not started" in res.stdout and "0 / 3" in res.stdout
+    assert "3 of 6 generations (50 %); 0 of 2 replicates complete" in res.stdout
+    assert f"continue with: bipedga resume {run}" in res.stdout.replace("\n", "")
+    fd = store._lock_directory(evo)  # the lock a running evolve holds: now it is "running", and nothing to run
+    try:
+        res = run_cli(bipedga_exe, "status", str(run))
+    finally:
+        os.close(fd)
+    assert "running" in res.stdout and "an evolve is writing this run now" in res.stdout and "continue with" not in res.stdout
+    assert snapshot(run) == before  # status only reads
+
+
+def test_status_of_a_directory_that_is_no_run_fails_in_one_line(bipedga_exe, tmp_path):
+    res = run_cli(bipedga_exe, "status", str(tmp_path))
+    assert res.returncode == 1
+    assert error_lines(res) == [f"error: {tmp_path}: not a run directory (no spec.yaml, as `bipedga evolve` writes)"]

@@ -120,6 +120,11 @@ def test_two_point_sweep_writes_run_dirs_tables_and_figure(tmp_path, repo, biped
     assert rep.returncode == 0, rep.stderr
     assert "walkers" in rep.stdout and "median re-run (ul)" in rep.stdout
     assert f"{float(table[0]['median_rerun_distance']):.3f}" in rep.stdout
+    # `status` on the sweep: one row per point and replicate, all complete.
+    st = run_cli(bipedga_exe, "status", out)
+    assert st.returncode == 0, st.stderr
+    assert "sweep of 2 points" in st.stdout and "2 of 2 replicates complete" in st.stdout
+    assert all(f"{p.name} │         0 │ complete │       3 / 3" in st.stdout for p in points), st.stdout
 
 
 def test_a_points_sweep_runs_each_listed_setting_against_the_base_in_it(tmp_path, bipedga_exe):
