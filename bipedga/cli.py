@@ -292,41 +292,64 @@ def _sweep_outputs(out: Path, write: bool) -> None:
 
 @app.command()
 def status(
-    run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="A run directory (or a sweep directory), running or not."),
+    run_dir: Path = typer.Argument(..., metavar="RUN_DIR",
+                                   help="A run directory, a sweep directory, or a folder of them (runs/, say), running or not."),
 ) -> None:
     """How far a run has got: each replicate's state, generations, best fitness so far and last write; what to run next."""
     from bipedga import sweep as sw
     from bipedga.rundir import run_state
 
-    if sw.is_sweep_dir(run_dir):
-        manifest = sw.read_json(run_dir / sw.MANIFEST, "sweep manifest")
-        sw.check_manifest_points(manifest, run_dir / sw.MANIFEST)
-        dirs = [(p["name"], run_dir / p["name"]) for p in manifest["points"]]
-    else:
-        dirs = [("", run_dir)]
-    rows, states = [], []
-    for point, d in dirs:
+    dirs = _status_dirs(run_dir)
+    label = "point" if sw.is_sweep_dir(run_dir) else "run"
+    rows, states, unfinished = [], [], []
+    for name, d, again in dirs:
         spec, mine = run_state(d)
-        rows += [(point, s) for s in mine]
+        rows += [(name, s) for s in mine]
         states += mine
-    table = Table(title=f"{run_dir}: {spec.name if len(dirs) == 1 else f'sweep of {len(dirs)} points'}")
-    for h in (["point"] if len(dirs) > 1 else []) + ["replicate", "state", "generations", "best fitness (ul)", "last written"]:
-        table.add_column(h, justify="left" if h in ("point", "state") else "right")
+        if again not in unfinished and not any(s.status == "running" for s in mine) and any(s.status != "complete" for s in mine):
+            unfinished.append(again)
+    several = len(dirs) > 1 or dirs[0][0] != ""
+    what = f"sweep of {len(dirs)} points" if label == "point" else f"{len(dirs)} run{'s' if len(dirs) > 1 else ''}"
+    table = Table(title=f"{run_dir}: {spec.name if not several else what}")
+    for h in ([label] if several else []) + ["replicate", "state", "generations", "best fitness (ul)", "last written"]:
+        table.add_column(h, justify="left" if h in (label, "state") else "right")
     colour = {"complete": "green", "running": "cyan", "failed": "red", "not started": "dim"}
-    for point, s in rows:
+    for name, s in rows:
         when = "" if s.age is None else f"{_duration(s.age)} ago"
         best = "" if s.best_fitness is None else f"{s.best_fitness:.3f}"
         state = f"[{colour.get(s.status, 'yellow')}]{s.status}[/]"
-        table.add_row(*([escape(point)] if len(dirs) > 1 else []), str(s.replicate), state, f"{s.generations} / {s.planned}", best, when)
+        table.add_row(*([escape(name)] if several else []), str(s.replicate), state, f"{s.generations} / {s.planned}", best, when)
     console.print(table)
     done, planned = sum(s.generations for s in states), sum(s.planned for s in states)
     console.print(f"{done} of {planned} generations ({100 * done / planned:.0f} %); "
                   f"{sum(s.status == 'complete' for s in states)} of {len(states)} replicates complete", highlight=False)
     if any(s.status == "running" for s in states):
-        console.print("an evolve is writing this run now", highlight=False)
-    elif any(s.status != "complete" for s in states):
-        again = f"bipedga sweep SWEEP.yaml --out {run_dir} --resume" if len(dirs) > 1 else f"bipedga resume {run_dir}"
+        console.print("an evolve is writing " + ("this run now" if not several else "some of these runs now"), highlight=False)
+    for again in unfinished:
         console.print(f"continue with: {escape(again)}", highlight=False)
+
+
+def _status_dirs(path: Path) -> list[tuple[str, Path, str]]:
+    """The run directories `status` reads under PATH, each with the name it is shown by and the
+    command that continues it: PATH itself, the points of a sweep, or every run and sweep one level
+    below a folder of them."""
+    from bipedga import sweep as sw
+
+    def of(d: Path, name: str) -> list[tuple[str, Path, str]]:
+        if sw.is_sweep_dir(d):
+            manifest = sw.read_json(d / sw.MANIFEST, "sweep manifest")
+            sw.check_manifest_points(manifest, d / sw.MANIFEST)
+            again = f"bipedga sweep SWEEP.yaml --out {d} --resume"
+            return [(f"{name}/{p['name']}" if name else p["name"], d / p["name"], again) for p in manifest["points"]]
+        return [(name, d, f"bipedga resume {d}")]
+
+    if sw.is_sweep_dir(path) or (path / "spec.yaml").is_file() or not path.is_dir():
+        return of(path, "")  # run_state names what is missing
+    children = sorted(p for p in path.iterdir() if p.is_dir() and (sw.is_sweep_dir(p) or (p / "spec.yaml").is_file()))
+    if not children:
+        raise BipedgaError(f"{path}: not a run directory (no spec.yaml, as `bipedga evolve` writes), "
+                           "and no run or sweep directory in it")
+    return [row for p in children for row in of(p, p.name)]
 
 
 def _duration(seconds: float) -> str:

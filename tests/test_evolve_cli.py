@@ -535,7 +535,25 @@ def test_status_says_how_far_each_replicate_has_got_and_what_to_run_next(runs, b
     assert snapshot(run) == before  # status only reads
 
 
+def test_status_of_a_folder_of_runs_shows_each_and_continues_only_the_unfinished(runs, bipedga_exe, tmp_path):
+    folder = tmp_path / "runs"
+    shutil.copytree(runs[1], folder / "done")
+    shutil.copytree(runs[1], folder / "half")
+    shutil.rmtree(folder / "half" / "replicate-01")
+    (folder / "notes").mkdir()  # no run: not shown
+    res = run_cli(bipedga_exe, "status", str(folder))
+    assert res.returncode == 0, res.stderr
+    assert "2 runs" in res.stdout and "9 of 12 generations (75 %); 3 of 4 replicates complete" in res.stdout
+    assert "│ done │         1 │ complete    │" in res.stdout and "│ half │         1 │ not started │" in res.stdout
+    out = res.stdout.replace("\n", "")
+    assert f"continue with: bipedga resume {folder / 'half'}" in out and "resume " + str(folder / "done") not in out
+
+
 def test_status_of_a_directory_that_is_no_run_fails_in_one_line(bipedga_exe, tmp_path):
     res = run_cli(bipedga_exe, "status", str(tmp_path))
     assert res.returncode == 1
-    assert error_lines(res) == [f"error: {tmp_path}: not a run directory (no spec.yaml, as `bipedga evolve` writes)"]
+    assert error_lines(res) == [f"error: {tmp_path}: not a run directory (no spec.yaml, as `bipedga evolve` writes), "
+                                "and no run or sweep directory in it"]
+    res = run_cli(bipedga_exe, "status", str(tmp_path / "missing"))
+    assert res.returncode == 1
+    assert error_lines(res) == [f"error: {tmp_path / 'missing'}: not a run directory (no spec.yaml, as `bipedga evolve` writes)"]
