@@ -129,3 +129,9 @@ def test_only_new_keeps_the_rows_of_champions_already_classed_and_only_those(tmp
     assert report._same_champion(row, arm / "best.h5")
     assert not report._same_champion(dict(row, fitness=repr(float(row["fitness"]) + 1e-12)), arm / "best.h5")
     assert not report._same_champion(dict(row, replicate="1"), arm / "best.h5")
+
+
+def test_an_interval_never_rounds_onto_a_rate_it_excludes():
+    assert report.ci(12, 12) == "0.74-1.00" and report.ci(0, 12) == "0.00-0.26"  # exact endpoints stay two decimals
+    assert report.ci(7, 8) == "0.47-0.997"  # excludes the paper's 6 of 6, and says so
+    assert report.ci(1, 8) == "0.003-0.53"

@@ -77,7 +77,14 @@ def ci(x: int, n: int) -> str:
     if n == 0:
         return "n/a"
     c = binomtest(x, n).proportion_ci(method="exact")
-    return f"{c.low:.2f}-{c.high:.2f}"
+    return f"{_bound(c.low)}-{_bound(c.high)}"
+
+
+def _bound(v: float) -> str:
+    """Two decimals, or three where two would round a bound that is not 0 or 1 onto 0.00 or 1.00 (7 of 8
+    has 0.997, which excludes the paper's 6 of 6: "0.47-1.00" would hide it)."""
+    s = f"{v:.2f}"
+    return f"{v:.3f}" if s in ("0.00", "1.00") and v not in (0.0, 1.0) else s
 
 
 def count(x: int, n: int) -> str:
