@@ -87,6 +87,15 @@ def test_claim_2_needs_the_veering_world_and_then_the_straighter_arm(tmp_path):
     assert claim2().startswith("underpowered")
 
 
+@pytest.mark.parametrize("rate, verdict", [(0.2, "reproduces"),
+                                           (1.3, "reproduces by the count rule; not a stable limit cycle by the divergence reading (chaotic)")])
+def test_claim_4_shows_both_fixed_readings_where_they_disagree(tmp_path, rate, verdict):
+    for name in ("c1_decoupled", "c1_global_sensing"):
+        _rows(tmp_path / name / "classes.csv", [dict(_row(True), divergence_per_s=rate) for _ in range(12)])
+    line = next(x for x in report.report(tmp_path).splitlines() if x.startswith("| 4:"))
+    assert line.endswith(f"| {verdict} |"), line
+
+
 def test_holm_keeps_order_and_never_lowers_a_p_value():
     raw = [0.01, 0.04, 0.03, 0.2]
     adjusted = report.holm(raw)

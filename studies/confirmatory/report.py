@@ -269,6 +269,10 @@ def claim4_line(walkers: dict, done: dict) -> str:
     verdict = ("interim" if not (done[1] and done[2]) else "reproduces" if all3 > len(ws) / 2
                else "partly reproduces" if any1 > len(ws) / 2 else "contradicts")
     chaos = "; chaotic (median rate above 0.5), not a stable limit cycle" if rate > 0.5 else ""
+    if chaos and verdict != "interim":
+        # Section 5 fixes both readings: the count rule gives the verdict, and a median rate above 0.5
+        # means "not on a stable limit cycle, whatever D says"; where they disagree both are shown.
+        verdict = f"{verdict} by the count rule; not a stable limit cycle by the divergence reading (chaotic)"
     return (f"| 4: the walkers are on a stable limit cycle | \"a stable limit cycle\" | {all3} of {len(ws)} walkers walk in 3 of 3 "
             f"noisy re-runs at 1e-3, {any1} in at least 1; median divergence {rate:.2f} e-folds/s{chaos} | {verdict} |")
 
