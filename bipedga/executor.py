@@ -406,8 +406,9 @@ T = TypeVar("T")
 
 def run_together(jobs: Sequence[Callable[[Executor], T]], executor: Executor, threads: int) -> list[T]:
     """Run the jobs, `threads` at a time in threads of this process, each handing its evaluations to
-    the one shared `executor` (passed to it); their results in the order of `jobs`. The first
-    failure, in the order of `jobs`, is raised once every job has stopped at its next hand-off.
+    the one shared `executor` (passed to it); their results in the order of `jobs`. Once a job fails,
+    every other stops at its next hand-off, and then the first failure in the order of `jobs` is
+    raised (a job stopped by another's failure is not one), whichever happened first.
     One thread (or one job) runs them one after another in this thread."""
     if isinstance(executor, InlineExecutor):
         threads = 1  # its evaluations share this process's one physics client
@@ -426,9 +427,17 @@ def run_together(jobs: Sequence[Callable[[Executor], T]], executor: Executor, th
             done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_EXCEPTION)
             if any(f.exception() is not None for f in done):
                 break
-        for f in futures:
-            if f.done() and f.exception() is not None:
-                raise f.exception()
+        if pending:  # a job failed: stop the others, then raise the first failure in the order of jobs,
+            stop.set()  # not whichever thread failed first (two replicates in use: name replicate 0's)
+            for f in pending:
+                f.cancel()
+            while pending:
+                _, pending = wait(pending, timeout=POLL_SECONDS)
+        failures = [f.exception() for f in futures if not f.cancelled() and f.exception() is not None]
+        # A job stopped because another failed ends in KeyboardInterrupt (_Stoppable): a consequence, not the cause.
+        causes = [e for e in failures if not isinstance(e, KeyboardInterrupt)] or failures
+        if causes:
+            raise causes[0]
         return [f.result() for f in futures]
     except BaseException:
         stop.set()

@@ -14,6 +14,7 @@ import resource
 import shutil
 import signal
 import subprocess
+import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -26,7 +27,7 @@ import pytest
 from bipedga import episode, store
 from bipedga.episode import STOP_REASONS
 from bipedga.evolve import evaluate_population
-from bipedga.executor import LocalExecutor, make_executor
+from bipedga.executor import LocalExecutor, make_executor, run_together
 from bipedga.handmade import standing
 from bipedga.spec import parse_spec
 
@@ -688,3 +689,51 @@ def test_unreachable_dask_scheduler(unreachable_scheduler):
     fails(finish(proc), f"cannot reach the Dask scheduler at {address}")
     assert not out.exists()
 
+
+
+def test_jobs_run_together_raise_the_first_failure_in_job_order_not_the_first_to_happen():
+    """Two replicates in use by another process both fail: the error names replicate 0's, whichever thread
+    failed first, and every job has stopped when it is raised."""
+    second_failed, stopped = threading.Event(), []
+
+    def first(shared):
+        second_failed.wait(10)
+        time.sleep(1.5)  # well after the second's failure has been seen (waits poll every 0.5 s)
+        stopped.append(0)
+        raise ValueError("replicate 0")
+
+    def second(shared):
+        second_failed.set()
+        stopped.append(1)
+        raise ValueError("replicate 1")
+
+    executor = LocalExecutor(1)  # no job hands it work, so no worker process starts
+    try:
+        with pytest.raises(ValueError, match="replicate 0"):
+            run_together([first, second], executor, threads=2)
+    finally:
+        executor.close()
+    assert sorted(stopped) == [0, 1]
+
+
+def test_a_job_stopped_by_another_failure_is_not_the_failure_raised():
+    """Replicate 1 hits a full disk; replicate 0, stopped at its next hand-off, ends in KeyboardInterrupt: the
+    disk is what is raised (else the run would say 'interrupted', exit 130)."""
+    failed = threading.Event()
+
+    def first(shared):
+        failed.wait(10)
+        while True:  # a replicate between two generations: its next hand-off raises once the run stops
+            time.sleep(0.05)
+            shared.submit(abs, [])  # an empty batch: no worker process starts
+
+    def second(shared):
+        failed.set()
+        raise OSError("No space left on device")
+
+    executor = LocalExecutor(1)
+    try:
+        with pytest.raises(OSError, match="No space left"):
+            run_together([first, second], executor, threads=2)
+    finally:
+        executor.close()
