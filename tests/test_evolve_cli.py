@@ -6,6 +6,7 @@ from __future__ import annotations
 import hashlib
 import io
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -543,8 +544,9 @@ def test_status_of_a_folder_of_runs_shows_each_and_continues_only_the_unfinished
     (folder / "notes").mkdir()  # no run: not shown
     res = run_cli(bipedga_exe, "status", str(folder))
     assert res.returncode == 0, res.stderr
-    assert "2 runs" in res.stdout and "9 of 12 generations (75 %); 3 of 4 replicates complete" in res.stdout
-    assert "│ done │         1 │ complete    │" in res.stdout and "│ half │         1 │ not started │" in res.stdout
+    words = " ".join(res.stdout.split())  # Rich wraps a long title or line at 80 columns
+    assert "2 runs" in words and "9 of 12 generations (75 %); 3 of 4 replicates complete" in words
+    assert re.search(r"│ done\s*│\s*1 │ complete\s*│", res.stdout) and re.search(r"│ half\s*│\s*1 │ not started\s*│", res.stdout)
     out = res.stdout.replace("\n", "")
     assert f"continue with: bipedga resume {folder / 'half'}" in out and "resume " + str(folder / "done") not in out
 
