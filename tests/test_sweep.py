@@ -171,6 +171,25 @@ def start_cli(exe: Path, *args) -> subprocess.Popen:
                             env=_env(), start_new_session=True)
 
 
+def holders_of(folder: Path) -> str:
+    """Every process with a file or directory under `folder` open, for a failure's message: who held a lock."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            fds = os.listdir(f"/proc/{pid}/fd")
+            cmd = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")[:200]
+        except OSError:
+            continue
+        for fd in fds:
+            try:
+                target = os.readlink(f"/proc/{pid}/fd/{fd}")
+            except OSError:
+                continue
+            if target == str(folder) or target.startswith(str(folder) + os.sep):
+                found.append(f"pid {pid} ({cmd}) fd {fd}: {target}")
+    return "\nopen under the sweep: " + ("; ".join(found) or "nothing")
+
+
 def kill_when(proc: subprocess.Popen, done, what: str) -> None:
     t0 = time.monotonic()
     while not done():
@@ -204,7 +223,7 @@ def test_sigkill_at_any_moment_then_resume_gives_the_uninterrupted_sweep(tmp_pat
     assert len(list(out.glob("*/replicate-*/rerun.json"))) < 4
     # ... and finished: the same files as the uninterrupted sweep.
     res = run_cli(bipedga_exe, "sweep", sweep_file, "--out", out, "--resume", "--workers", "2")
-    assert res.returncode == 0, res.stderr
+    assert res.returncode == 0, res.stderr + holders_of(out)  # seen once in CI under load: "in use by another process"
     assert_same_sweep(reference, out)
     # A finished sweep resumed again has nothing to do and changes nothing.
     before = {p: p.read_bytes() for p in out.rglob("*.json")}
