@@ -22,6 +22,7 @@ from bipedga import _loop, store
 from bipedga.analysis import GaitAnalysis, analyse
 from bipedga.episode import STOP_REASONS
 from bipedga.errors import BipedgaError
+from bipedga.evolve import replicate_dir
 from bipedga.replay import check_reproduces, load_champion, replay
 from bipedga.spec import Spec, load_spec
 
@@ -171,7 +172,7 @@ def run_state(run_dir: Path) -> tuple[Spec, list[ReplicateState]]:
     spec = load_spec(run_dir / "spec.yaml", origin="stored")
     states = []
     for r in range(spec.run.replicates):
-        path = run_dir / f"replicate-{r:02d}" / "evolution.h5"
+        path = replicate_dir(run_dir, r) / "evolution.h5"
         if not path.is_file():
             states.append(ReplicateState(r, "not started", 0, spec.ga.generations, None, None))
             continue
