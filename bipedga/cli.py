@@ -337,8 +337,7 @@ def _status_dirs(path: Path) -> list[tuple[str, Path, str]]:
 
     def of(d: Path, name: str) -> list[tuple[str, Path, str]]:
         if sw.is_sweep_dir(d):
-            manifest = sw.read_json(d / sw.MANIFEST, "sweep manifest")
-            sw.check_manifest_points(manifest, d / sw.MANIFEST)
+            manifest = sw.read_manifest(d)
             again = f"bipedga sweep SWEEP.yaml --out {d} --resume"
             return [(f"{name}/{p['name']}" if name else p["name"], d / p["name"], again) for p in manifest["points"]]
         return [(name, d, f"bipedga resume {d}")]

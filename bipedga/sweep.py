@@ -61,7 +61,14 @@ def read_json(path: Path, what: str) -> Any:
         raise BipedgaError(f"{path}: unreadable {what} ({exc})") from None
 
 
-def check_manifest_points(manifest: Any, path: Path) -> None:
+def read_manifest(out: Path) -> dict:
+    """A sweep directory's manifest (sweep.json), its points checked (_check_manifest_points)."""
+    manifest = read_json(Path(out) / MANIFEST, "sweep manifest")
+    _check_manifest_points(manifest, Path(out) / MANIFEST)
+    return manifest
+
+
+def _check_manifest_points(manifest: Any, path: Path) -> None:
     """Refuse a manifest whose points are not directories inside the sweep or claim more replicates than a run
     can have: a sweep.json is a file like any other, and its names become paths that are read."""
     points = manifest.get("points") if isinstance(manifest, dict) else None
@@ -96,7 +103,7 @@ def check_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> Non
     if resume:
         if not is_sweep_dir(out):
             raise BipedgaError(f"{out}: no sweep to resume ({MANIFEST} missing)")
-        _check_same_sweep(sweep, out, read_json(out / MANIFEST, "sweep manifest"))
+        _check_same_sweep(sweep, out, read_manifest(out))
     elif occupied:
         if not overwrite:
             raise BipedgaError(f"{out}: sweep directory exists; pass --overwrite to replace it or --resume to continue it")
@@ -108,7 +115,6 @@ def check_out_dir(sweep: Sweep, out: Path, overwrite: bool, resume: bool) -> Non
 
 
 def _check_same_sweep(sweep: Sweep, out: Path, stored: dict) -> None:
-    check_manifest_points(stored, out / MANIFEST)
     new = sweep.manifest()
     if stored.get("format") != FORMAT:
         raise BipedgaError(f"{out / MANIFEST}: not a bipedga sweep manifest")

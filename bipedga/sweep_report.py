@@ -15,7 +15,7 @@ from typing import Any
 from bipedga import analysis
 from bipedga.errors import BipedgaError
 from bipedga.evolve import replicate_dir
-from bipedga.sweep import MANIFEST, RERUN_FILE, ReplicateOutcome, check_manifest_points, read_json
+from bipedga.sweep import RERUN_FILE, ReplicateOutcome, read_json, read_manifest
 from bipedga.sweepfile import show_value
 
 COUNT_COLUMNS = {"walker": "walkers", "stepper": "steppers", "faller": "fallers", "stander": "standers",
@@ -71,8 +71,7 @@ def _csv_cell(value: Any) -> Any:
 def load_outcomes(out: Path) -> tuple[dict, list[ReplicateOutcome], int]:
     """A sweep directory's manifest, the outcomes of its finished replicates, and how many are not finished."""
     out = Path(out)
-    manifest = read_json(out / MANIFEST, "sweep manifest")
-    check_manifest_points(manifest, out / MANIFEST)
+    manifest = read_manifest(out)
     outcomes, missing = [], 0
     for p in manifest["points"]:
         for r in range(p["replicates"]):
