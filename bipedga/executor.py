@@ -418,6 +418,16 @@ def run_together(jobs: Sequence[Callable[[Executor], T]], executor: Executor, th
     shared = _Stoppable(executor, stop)
     pool = ThreadPoolExecutor(min(threads, len(jobs)), thread_name_prefix="replicate")
     futures = [pool.submit(job, shared) for job in jobs]
+
+    def halt() -> None:
+        """Stop every job: the queued ones never start, each running one stops at its next hand-off."""
+        stop.set()
+        for f in futures:
+            f.cancel()
+        pending = set(futures)
+        while pending:  # in slices, as below
+            _, pending = wait(pending, timeout=POLL_SECONDS)
+
     try:
         # In slices: the OS may deliver Ctrl-C or SIGTERM to a job's thread, and Python runs the
         # handler only when this (the main) thread next executes, which an unbounded wait would
@@ -428,11 +438,7 @@ def run_together(jobs: Sequence[Callable[[Executor], T]], executor: Executor, th
             if any(f.exception() is not None for f in done):
                 break
         if pending:  # a job failed: stop the others, then raise the first failure in the order of jobs,
-            stop.set()  # not whichever thread failed first (two replicates in use: name replicate 0's)
-            for f in pending:
-                f.cancel()
-            while pending:
-                _, pending = wait(pending, timeout=POLL_SECONDS)
+            halt()  # not whichever thread failed first (two replicates in use: name replicate 0's)
         failures = [f.exception() for f in futures if not f.cancelled() and f.exception() is not None]
         # A job stopped because another failed ends in KeyboardInterrupt (_Stoppable): a consequence, not the cause.
         causes = [e for e in failures if not isinstance(e, KeyboardInterrupt)] or failures
@@ -440,10 +446,7 @@ def run_together(jobs: Sequence[Callable[[Executor], T]], executor: Executor, th
             raise causes[0]
         return [f.result() for f in futures]
     except BaseException:
-        stop.set()
-        for f in futures:
-            f.cancel()
-        wait(futures)  # each running job stops at its next hand-off to the executor
+        halt()
         raise
     finally:
         pool.shutdown(wait=True)
