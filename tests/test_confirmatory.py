@@ -72,19 +72,38 @@ def test_claim_2_needs_the_veering_world_and_then_the_straighter_arm(tmp_path):
     def claim2() -> str:
         return next(x for x in report.report(tmp_path).splitlines() if x.startswith("| 2:")).rsplit("|", 2)[1].strip()
 
-    # Decoupled veers (median H 0.6), the paper's global sensing walks straight (0.2): the paper's finding.
-    _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(True, 0.55 + 0.02 * i) for i in range(8)])
-    _rows(tmp_path / "c2_global_sensing_paper_spin0" / "classes.csv", [_row(True, 0.15 + 0.02 * i) for i in range(8)])
+    def arm(name: str, headings: list[float], formers: int = 8, twisted: int = 0) -> None:
+        _rows(tmp_path / name / "classes.csv",
+              [_row(i < formers, h, twisted=i < twisted) for i, h in enumerate(headings)])
+
+    veering = [0.55 + 0.02 * i for i in range(8)]
+    straight = [0.15 + 0.02 * i for i in range(8)]
+    # Decoupled veers (median H 0.62), the paper's global sensing walks straight (0.22): the paper's finding,
+    # decided only when arm 5 is in too (its test can make the verdict "partly").
+    arm("c2_decoupled_spin0", veering)
+    arm("c2_global_sensing_paper_spin0", straight)
+    assert claim2() == "interim"
+    arm("c2_global_sensing_shipped_spin0", veering)
     assert claim2() == "reproduces"
-    # The other way round: contradicted.
-    _rows(tmp_path / "c2_global_sensing_paper_spin0" / "classes.csv", [_row(True, 0.70 + 0.02 * i) for i in range(8)])
+    # Straighter, but with more twisted-off gait-formers than decoupled: only partly.
+    arm("c2_global_sensing_paper_spin0", straight, twisted=1)
+    assert claim2() == "partly reproduces"
+    # Lower median H without significance: partly.
+    arm("c2_global_sensing_paper_spin0", [0.50, 0.52, 0.54, 0.56, 0.60, 0.62, 0.64, 0.66])
+    assert claim2() == "partly reproduces"
+    # The other way round: contradicted, unless the shipped variant (arm 5) passes the test, which makes it partly.
+    arm("c2_global_sensing_paper_spin0", [0.70 + 0.02 * i for i in range(8)])
     assert claim2() == "contradicts"
+    arm("c2_global_sensing_shipped_spin0", straight)
+    assert claim2() == "partly reproduces"
     # A world in which decoupled does not veer cannot test it.
-    _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(True, 0.10 + 0.01 * i) for i in range(8)])
+    arm("c2_decoupled_spin0", [0.10 + 0.01 * i for i in range(8)])
     assert claim2().startswith("not testable")
-    # Too few gait-formers: underpowered, whatever the headings.
-    _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(i < 3, 0.6) for i in range(8)])
+    # Too few gait-formers: underpowered, whatever the headings, and the counts are the result.
+    arm("c2_decoupled_spin0", [0.6] * 8, formers=3, twisted=2)
     assert claim2().startswith("underpowered")
+    line = next(x for x in report.report(tmp_path).splitlines() if x.startswith("| 2:"))
+    assert "gait-formers 8 of 8 against 3 of 8" in line and "twisted off 0 of 8 against 2 of 8" in line, line
 
 
 @pytest.mark.parametrize("rate, verdict", [(0.2, "reproduces"),

@@ -191,44 +191,9 @@ def report(root: Path) -> str:
         verdict = ("interim" if not done[k] else "reproduces" if x >= 7 else "partly reproduces" if x >= 1 else "contradicts")
         lines.append(f"| 1: {'decoupled' if k == 1 else 'global sensing'} walks | {pw} of {pn} | {count(x, len(rs))}; "
                      f"Fisher p = {p:.2f} against the paper; the paper's rate {'inside' if inside else 'outside'} the interval | {verdict} |")
-    f3 = [r for r in rows[3] if r["gait_former"]]
-    f4 = [r for r in rows[4] if r["gait_former"]]
-    f5 = [r for r in rows[5] if r["gait_former"]]
-    if rows[3] and rows[4]:
-        h3 = [r["heading_error"] for r in f3]
-        h4 = [r["heading_error"] for r in f4]
-        veers = bool(f3) and (np.median(h3) >= 0.4 or any(r["twisted_off"] for r in f3))
-        if not (done[3] and done[4]):
-            verdict = "interim"
-        elif not veers:
-            verdict = "not testable in this world (manipulation check failed)"
-        elif len(f3) < 4 or len(f4) < 4:
-            verdict = "underpowered (fewer than 4 gait-formers in an arm)"
-        else:
-            p = mannwhitneyu(h4, h3, alternative="less").pvalue
-            fewer_twists = sum(r["twisted_off"] for r in f4) <= sum(r["twisted_off"] for r in f3)
-            if p < 0.05 and fewer_twists:
-                verdict = "reproduces"
-            elif np.median(h4) < np.median(h3):
-                verdict = "partly reproduces"
-            else:
-                verdict = "contradicts"
-        lines.append(f"| 2: global sensing straightens the gait (arms 4 vs 3, spinning friction 0) | decoupled: 2 of 5 walkers twist off, 3 veer; "
-                     f"global sensing: straight, none stopped | heading error H of gait-formers: arm 4 {med(h4)} against arm 3 {med(h3)}; "
-                     f"{mw(h4, h3, 'less')}; manipulation check {'passed' if veers else 'failed'} | {verdict} |")
-    else:
-        lines.append("| 2: global sensing straightens the gait | veering against straight | arms 3 and 4 not run yet | - |")
+    lines.append(claim2_line(rows, done))
     lines.append(claim4_line(walkers, done))
-    lines += ["", "## Claim 2 in detail (the veering world)", ""]
-    if rows[3]:
-        for k, fs in ((3, f3), (4, f4), (5, f5)):
-            if rows[k]:
-                lines.append(f"- arm {k}: {len(fs)} gait-formers of {len(rows[k])}, {sum(r['twisted_off'] for r in fs)} twisted off; "
-                             f"H {med([r['heading_error'] for r in fs])} rad, drift {med([r['drift'] for r in fs])} ul/ul")
-        if rows[5] and f3:
-            lines.append(f"- arm 5 against arm 3 (secondary): {mw([r['heading_error'] for r in f5], [r['heading_error'] for r in f3], 'less')}")
-    else:
-        lines.append("Arms 3-5 not run yet.")
+    lines += claim2_detail(rows)
     lines += ["", "## Claim 3: each choice reversed (decoupled, 150 generations)", "",
               "| arm | reversal | walkers | against arm 1 at generation 150 | Fisher p (Holm) |", "|---|---|---|---|---|"]
     cx = sum(bool(r["walker_5000"]) for r in control)
@@ -252,6 +217,77 @@ def report(root: Path) -> str:
                          f"{med([r['upper_leg_radius'] for r in ws])} / {med([r['waist_radius'] for r in ws])} |")
     lines += claim5_lines(walkers, done)
     return "\n".join(lines) + "\n"
+
+
+def _formers(rows: dict) -> dict[int, list[dict]]:
+    return {k: [r for r in rows[k] if r["gait_former"]] for k in (3, 4, 5)}
+
+
+def _fisher(a: list[dict], b: list[dict], key: str) -> str:
+    """Fisher's exact test (two-sided) of how many rows of a and of b have `key`, with the difference of proportions."""
+    xa, xb = sum(bool(r[key]) for r in a), sum(bool(r[key]) for r in b)
+    p = fisher_exact([[xa, len(a) - xa], [xb, len(b) - xb]])[1]
+    return f"{xa} of {len(a)} against {xb} of {len(b)}, difference {xa / len(a) - xb / len(b):+.2f}, Fisher p = {p:.3g}"
+
+
+def _straighter(fa: list[dict], f3: list[dict]) -> float:
+    """Section 6's primary test: one-sided Mann-Whitney p of H of an arm's gait-formers below arm 3's."""
+    if not fa or not f3:
+        return math.nan
+    return float(mannwhitneyu([r["heading_error"] for r in fa], [r["heading_error"] for r in f3], alternative="less").pvalue)
+
+
+def claim2_line(rows: dict, done: dict) -> str:
+    """Claim 2 by section 6: the manipulation check, then arm 4 against arm 3 on H; arm 5 can make it "partly".
+
+    The verdict waits for arms 3, 4 and 5 alike, since the "partly" rule reads arm 5's test."""
+    head = ("| 2: global sensing straightens the gait (arms 4 vs 3, spinning friction 0) "
+            "| decoupled: 2 of 5 walkers twist off, 3 veer; global sensing: straight, none stopped |")
+    if not (rows[3] and rows[4]):
+        return f"{head} arms 3 and 4 not run yet | - |"
+    f = _formers(rows)
+    h3, h4 = [r["heading_error"] for r in f[3]], [r["heading_error"] for r in f[4]]
+    twists = {k: sum(bool(r["twisted_off"]) for r in f[k]) for k in f}
+    veers = bool(f[3]) and (np.median(h3) >= 0.4 or twists[3] > 0)
+    p4, p5 = _straighter(f[4], f[3]), _straighter(f[5], f[3])
+    study = (f"heading error H of gait-formers: arm 4 {med(h4)} against arm 3 {med(h3)}; {mw(h4, h3, 'less')}; "
+             f"twisted off {twists[4]} against {twists[3]}; manipulation check {'passed' if veers else 'failed'}")
+    if rows[5]:
+        study += f"; arm 5 against arm 3: p = {p5:.3g}" if math.isfinite(p5) else "; arm 5: no gait-formers"
+    if not all(done[k] for k in (3, 4, 5)):
+        verdict = "interim"
+    elif not veers:
+        verdict = "not testable in this world (manipulation check failed)"
+    elif len(f[3]) < 4 or len(f[4]) < 4:
+        verdict = "underpowered (fewer than 4 gait-formers in an arm)"
+        study += (f"; the counts instead: gait-formers {_fisher(rows[4], rows[3], 'gait_former')}; "
+                  f"twisted off {_fisher(rows[4], rows[3], 'twisted_off')}")
+    elif p4 < 0.05 and twists[4] <= twists[3]:
+        verdict = "reproduces"
+    elif np.median(h4) < np.median(h3) or p5 < 0.05:
+        verdict = "partly reproduces"
+    else:
+        verdict = "contradicts"
+    return f"{head} {study} | {verdict} |"
+
+
+def claim2_detail(rows: dict) -> list[str]:
+    """Claim 2's secondary measures (section 6): H, D, twisted-off and walker counts of arms 3-5."""
+    out = ["", "## Claim 2 in detail (the veering world)", ""]
+    if not rows[3]:
+        return out + ["Arms 3-5 not run yet."]
+    f = _formers(rows)
+    for k in (3, 4, 5):
+        if rows[k]:
+            out.append(f"- arm {k}: {len(f[k])} gait-formers of {len(rows[k])}, {sum(bool(r['twisted_off']) for r in f[k])} twisted off; "
+                       f"H {med([r['heading_error'] for r in f[k]])} rad, drift {med([r['drift'] for r in f[k]])} ul/ul")
+    for k in (4, 5):
+        if rows[k] and f[3]:
+            out.append(f"- arm {k} against arm 3: H {mw([r['heading_error'] for r in f[k]], [r['heading_error'] for r in f[3]], 'less')}; "
+                       f"drift {mw([r['drift'] for r in f[k]], [r['drift'] for r in f[3]], 'less')}")
+            out.append(f"- arm {k} against arm 3, counts: walkers {_fisher(rows[k], rows[3], 'walker_5000')}; "
+                       f"twisted off {_fisher(rows[k], rows[3], 'twisted_off')}")
+    return out
 
 
 def noisy_walks(row: dict) -> float:
