@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -163,3 +164,20 @@ def test_an_interval_never_rounds_onto_a_rate_it_excludes():
     assert report.ci(12, 12) == "0.74-1.00" and report.ci(0, 12) == "0.00-0.26"  # exact endpoints stay two decimals
     assert report.ci(7, 8) == "0.47-0.997"  # excludes the paper's 6 of 6, and says so
     assert report.ci(1, 8) == "0.003-0.53"
+
+
+def test_the_veering_figure_draws_the_re_run_the_report_classed(tmp_path):
+    from studies.confirmatory import figures
+
+    arm = REPO / "results" / "confirmatory" / "c2_decoupled_spin0"
+    row = next(r for r in report._read(arm / "classes.csv") if r["champion"].endswith("replicate-00/best.h5"))
+    xy, stop = figures.rerun_path(arm / "replicate-00" / "best.h5")
+    assert stop == row["stop_5000"]
+    assert xy[-1, 0] - xy[0, 0] == pytest.approx(row["distance_5000"], abs=1e-9)
+    # Both figures are drawn for a study with one arm in (the others shown as not run yet).
+    (tmp_path / arm.name / "replicate-00").mkdir(parents=True)
+    (tmp_path / arm.name / "replicate-00" / "best.h5").write_bytes((arm / "replicate-00" / "best.h5").read_bytes())
+    _rows(tmp_path / arm.name / "classes.csv", [dict(row, champion=str(tmp_path / arm.name / "replicate-00" / "best.h5"))])
+    subprocess.run([sys.executable, "-m", "studies.confirmatory.figures", str(tmp_path)],
+                   cwd=REPO, check=True, capture_output=True)
+    assert all((tmp_path / "figures" / f"{n}.png").stat().st_size > 10_000 for n in ("walkers", "veering"))
