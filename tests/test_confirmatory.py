@@ -116,6 +116,19 @@ def test_claim_4_shows_both_fixed_readings_where_they_disagree(tmp_path, rate, v
     assert line.endswith(f"| {verdict} |"), line
 
 
+def test_claim_3_table_names_each_departure_and_its_comparison(tmp_path):
+    _rows(tmp_path / "c1_decoupled" / "classes.csv", [_row(True) for _ in range(12)])
+    _rows(tmp_path / "c1_decoupled" / "control_generation150.csv", [_row(i < 9) for i in range(12)])
+    _rows(tmp_path / "c4_torque60" / "classes.csv", [_row(i < 3) for i in range(6)])
+    _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(i < 4) for i in range(8)])
+    lines = report.report(tmp_path).splitlines()
+    torque = next(x for x in lines if x.startswith("| 7 "))
+    assert "75 -> 60" in torque and "**3 of 6**" in torque and "9 of 12 (arm 1 at 150)" in torque and "| -0.25 |" in torque, torque
+    assert torque.startswith("| 7 (interim) |") and torque.endswith("(Holm) |")
+    world = next(x for x in lines if x.startswith("| 3 vs 1"))
+    assert "friction 0.2 -> 0" in world and "**4 of 8**" in world and "12 of 12 (arm 1)" in world and "| -0.50 |" in world, world
+
+
 def test_holm_keeps_order_and_never_lowers_a_p_value():
     raw = [0.01, 0.04, 0.03, 0.2]
     adjusted = report.holm(raw)

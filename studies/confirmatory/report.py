@@ -194,15 +194,7 @@ def report(root: Path) -> str:
     lines.append(claim2_line(rows, done))
     lines.append(claim4_line(walkers, done))
     lines += claim2_detail(rows)
-    lines += ["", "## Claim 3: each choice reversed (decoupled, 150 generations)", "",
-              "| arm | reversal | walkers | against arm 1 at generation 150 | Fisher p (Holm) |", "|---|---|---|---|---|"]
-    cx = sum(bool(r["walker_5000"]) for r in control)
-    tests = [(k, len(walkers[k]), len(rows[k])) for k in (6, 7, 8, 9) if rows[k]]
-    raw = [fisher_exact([[x, n - x], [cx, len(control) - cx]])[1] for _, x, n in tests] if control else []
-    for (k, x, n), p in zip(tests, holm(raw) if raw else [math.nan] * len(tests)):
-        diff = x / n - (cx / len(control) if control else math.nan)
-        lines.append(f"| {k} | `{ARMS[k][0]}`{'' if done[k] else ' (interim)'} | {count(x, n)} | "
-                     f"{cx} of {len(control)}; difference {diff:+.2f} | {p:.3f} |")
+    lines += claim3_lines(rows, walkers, control, done)
     lines += ["", "## Claims 4 and 5 per arm (walkers of re-run A)", "",
               "| arm | twins walking (of 20) | noise 1e-3 (of 3) | noise 1e-2 (of 3) | divergence (e-folds/s) "
               "| left - right stance (s) | motor purity | step length (ul) | radii lower / upper / waist (ul) |",
@@ -287,6 +279,46 @@ def claim2_detail(rows: dict) -> list[str]:
                        f"drift {mw([r['drift'] for r in f[k]], [r['drift'] for r in f[3]], 'less')}")
             out.append(f"- arm {k} against arm 3, counts: walkers {_fisher(rows[k], rows[3], 'walker_5000')}; "
                        f"twisted off {_fisher(rows[k], rows[3], 'twisted_off')}")
+    return out
+
+
+#: What each reversal changes, shipped -> reversed, and what the paper says (PROTOCOL.md section 2).
+REVERSALS = {
+    6: ("fitness point `rearmost` -> waist", "\"distance of the biped travelled\""),
+    7: ("torque ceiling 75 -> 60", "none given (\"relatively low\")"),
+    8: ("crossover children not mutated -> mutated", "\"seven mutations for each new genome created\""),
+    9: ("segments and hip separation 1.6 ul -> 8 ul", "Table 1: \"h = 8 ul\", \"w = 8 ul\""),
+}
+#: The two departures claim 2's arms measure as a side effect: (arm with the paper's reading, the shipped arm, what changes, the paper's words).
+WORLD_REVERSALS = [
+    (3, 1, "torsional friction 0.2 -> 0 (decoupled)", "none given (0 is PyBullet's default)"),
+    (4, 5, "position inputs x 0.001 -> x 1 (global sensing, friction 0)", "\"proportional to position without further normalization\""),
+]
+
+
+def claim3_lines(rows: dict, walkers: dict, control: list[dict], done: dict) -> list[str]:
+    """Claim 3's table (section 6: counts, intervals, difference from the control, Holm-corrected Fisher p), and
+    below it the two departures of claim 2's arms, at 300 generations: secondary, not in the Holm family."""
+    out = ["", "## Claim 3: how much each of bipedga's departures from the paper's words moves the count", "",
+           "Arms 6-9 against arm 1's champions of generation 150 (decoupled, 150 generations), Holm-corrected over the four; "
+           "the rows \"k vs b\" are pairs of claim 2's 300-generation arms that differ in one setting, secondary (uncorrected).", "",
+           "| arm | shipped -> reversed | the paper | walkers, reversed | walkers, shipped | difference | Fisher p |",
+           "|---|---|---|---|---|---|---|"]
+    cx = sum(bool(r["walker_5000"]) for r in control)
+    tests = [(k, len(walkers[k]), len(rows[k])) for k in (6, 7, 8, 9) if rows[k]]
+    raw = [fisher_exact([[x, n - x], [cx, len(control) - cx]])[1] for _, x, n in tests] if control else []
+    for (k, x, n), p in zip(tests, holm(raw) if raw else [math.nan] * len(tests)):
+        diff = x / n - (cx / len(control) if control else math.nan)
+        what, paper = REVERSALS[k]
+        out.append(f"| {k}{'' if done[k] else ' (interim)'} | {what} | {paper} | {count(x, n)} | "
+                   f"{cx} of {len(control)} (arm 1 at 150) | {diff:+.2f} | {p:.3f} (Holm) |")
+    for k, base, what, paper in WORLD_REVERSALS:
+        if rows[k] and rows[base]:
+            x, n, bx, bn = len(walkers[k]), len(rows[k]), len(walkers[base]), len(rows[base])
+            p = fisher_exact([[x, n - x], [bx, bn - bx]])[1]
+            tag = "" if done[k] and done[base] else " (interim)"
+            out.append(f"| {k} vs {base}{tag} | {what} | {paper} | {count(x, n)} | {bx} of {bn} (arm {base}) | "
+                       f"{x / n - bx / bn:+.2f} | {p:.3f} |")
     return out
 
 
