@@ -122,10 +122,10 @@ def test_claim_3_table_names_each_departure_and_its_comparison(tmp_path):
     _rows(tmp_path / "c4_torque60" / "classes.csv", [_row(i < 3) for i in range(6)])
     _rows(tmp_path / "c2_decoupled_spin0" / "classes.csv", [_row(i < 4) for i in range(8)])
     lines = report.report(tmp_path).splitlines()
-    torque = next(x for x in lines if x.startswith("| 7 "))
-    assert "75 -> 60" in torque and "**3 of 6**" in torque and "9 of 12 (arm 1 at 150)" in torque and "| -0.25 |" in torque, torque
-    assert torque.startswith("| 7 (interim) |") and torque.endswith("(Holm) |")
-    world = next(x for x in lines if x.startswith("| 3 vs 1"))
+    torque = next(x for x in lines if "75 -> 60" in x)
+    assert "**3 of 6**" in torque and "9 of 12 (arm 1 at 150)" in torque and "| -0.25 |" in torque, torque
+    assert torque.startswith("| 7 |") and torque.endswith("(Holm) |")
+    world = next(x for x in lines if x.startswith("| 3 vs 1 |"))
     assert "friction 0.2 -> 0" in world and "**4 of 8**" in world and "12 of 12 (arm 1)" in world and "| -0.50 |" in world, world
 
 
