@@ -194,3 +194,21 @@ def test_the_veering_figure_draws_the_re_run_the_report_classed(tmp_path):
     subprocess.run([sys.executable, "-m", "studies.confirmatory.figures", str(tmp_path)],
                    cwd=REPO, check=True, capture_output=True)
     assert all((tmp_path / "figures" / f"{n}.png").stat().st_size > 10_000 for n in ("walkers", "veering"))
+
+
+def test_the_committed_report_is_what_the_committed_classes_give():
+    """REPORT.md is re-derived from the classes.csv files (the report's --from-csv): no hand edit, no stale copy."""
+    root = REPO / "results" / "confirmatory"
+    assert (root / "REPORT.md").read_text() == report.report(root)
+
+
+def test_a_committed_class_row_is_what_classifying_its_champion_gives(monkeypatch):
+    """One row of classes.csv re-made from its champion (the shortest re-runs: a champion that falls)."""
+    from studies.confirmatory.classify import classify
+
+    monkeypatch.chdir(REPO)  # the rows name their champions relative to the repository
+
+    path = REPO / "results" / "confirmatory" / "c2_decoupled_spin0" / "replicate-00" / "best.h5"
+    kept = report._raw(path.parent.parent / "classes.csv")[str(path.relative_to(REPO))]
+    made = classify(path.relative_to(REPO))
+    assert {k: str(v) if not isinstance(v, float) else repr(v) for k, v in made.items()} == kept
