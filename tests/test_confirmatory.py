@@ -183,7 +183,7 @@ def test_the_veering_figure_draws_the_re_run_the_report_classed(tmp_path):
     from studies.confirmatory import figures
 
     arm = REPO / "results" / "confirmatory" / "c2_decoupled_spin0"
-    row = next(r for r in report._read(arm / "classes.csv") if r["champion"].endswith("replicate-00/best.h5"))
+    row = next(r for r in report.read_rows(arm / "classes.csv") if r["champion"].endswith("replicate-00/best.h5"))
     xy, stop = figures.rerun_path(arm / "replicate-00" / "best.h5")
     assert stop == row["stop_5000"]
     assert xy[-1, 0] - xy[0, 0] == pytest.approx(row["distance_5000"], abs=1e-9)

@@ -27,7 +27,7 @@ from bipedga.plots import save_figure
 from bipedga.spec import spec_from_text
 from bipedga.store import read_champion
 from studies.confirmatory.classify import STEPS_A
-from studies.confirmatory.report import ARMS, PAPER, _read
+from studies.confirmatory.report import ARMS, PAPER, read_rows
 
 VEERING_ARMS = {3: "decoupled", 4: "the paper's global sensing (positions x 1)", 5: "shipped global sensing (x 0.001)"}
 
@@ -42,7 +42,7 @@ def walkers_figure(root: Path) -> Figure:
     ax = fig.add_subplot()
     labels = []
     for i, (k, (name, planned)) in enumerate(ARMS.items()):
-        rows = _read(root / name / "classes.csv")
+        rows = read_rows(root / name / "classes.csv")
         labels.append(f"{k} {name}" + ("" if len(rows) == planned else f" ({len(rows)} of {planned} done)"))
         if rows:
             x = sum(bool(r["walker_5000"]) for r in rows)
@@ -53,7 +53,7 @@ def walkers_figure(root: Path) -> Figure:
         if k in PAPER:
             pw, pn = PAPER[k]
             ax.plot(pw / pn, i - 0.25, "D", color="tab:red", ms=6, label="the paper" if k == 1 else None)
-    control = _read(root / ARMS[1][0] / "control_generation150.csv")
+    control = read_rows(root / ARMS[1][0] / "control_generation150.csv")
     if control:
         cx = sum(bool(r["walker_5000"]) for r in control)
         for i in range(5, 9):
@@ -86,7 +86,7 @@ def veering_figure(root: Path) -> Figure:
     headings, reach = {}, [1.0, 1.0]  # the furthest forward and sideways any path goes
     for k, label in VEERING_ARMS.items():
         ax = axes[k]
-        rows = {str(Path(r["champion"]).parent.name): r for r in _read(root / ARMS[k][0] / "classes.csv")}
+        rows = {str(Path(r["champion"]).parent.name): r for r in read_rows(root / ARMS[k][0] / "classes.csv")}
         for path in sorted((root / ARMS[k][0]).glob("replicate-*/best.h5")):
             row = rows.get(path.parent.name)
             xy, stop = rerun_path(path)

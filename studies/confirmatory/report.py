@@ -57,7 +57,8 @@ def _write(path: Path, rows: list[dict]) -> None:
             w.writerows(rows)
 
 
-def _read(path: Path) -> list[dict]:
+def read_rows(path: Path) -> list[dict]:
+    """A classes.csv (or control) file's rows with their booleans and numbers parsed; [] if there is none."""
     if not path.is_file():
         return []
     with open(path, newline="") as fh:
@@ -158,8 +159,8 @@ def classify_all(root: Path, workers: int, only_new: bool = False) -> None:
 
 
 def report(root: Path) -> str:
-    rows = {k: _read(root / name / "classes.csv") for k, (name, _) in ARMS.items()}
-    control = _read(root / ARMS[1][0] / "control_generation150.csv")
+    rows = {k: read_rows(root / name / "classes.csv") for k, (name, _) in ARMS.items()}
+    control = read_rows(root / ARMS[1][0] / "control_generation150.csv")
     done = {k: len(rows[k]) == n for k, (_, n) in ARMS.items()}
     walkers = {k: [r for r in rows[k] if r["walker_5000"]] for k in ARMS}
     lines = ["# Confirmatory study: report", "",
