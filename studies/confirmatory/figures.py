@@ -101,7 +101,8 @@ def veering_figure(root: Path) -> Figure:
         if not rows:
             ax.text(0.5, 0.5, "not run yet", transform=ax.transAxes, ha="center", va="center", color="grey")
         ax.set_aspect("equal", adjustable="box")
-        ax.set_title(f"arm {k}: {label}\n{len(formers)} gait-formers of {len(rows)} (faint: the others)", fontsize=9)
+        done = f"{len(formers)} gait-formers of {len(rows)} (faint: the others)" if rows else "no replicate yet"
+        ax.set_title(f"arm {k}: {label}\n{done}", fontsize=9)
         ax.set_xlabel("forward (ul)")
         ax.grid(alpha=0.3)
     axes[3].set_ylabel("sideways, left positive (ul)")
