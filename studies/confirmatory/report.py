@@ -104,8 +104,12 @@ def mw(a: list[float], b: list[float], alternative: str = "two-sided") -> str:
 
 
 def med(values: list[float], fmt: str = ".3f") -> str:
+    """Median (least-greatest); a range with a negative end reads "a to b", not "-0.010--0.002"."""
     v = [x for x in values if math.isfinite(x)]
-    return f"{np.median(v):{fmt}} ({min(v):{fmt}}-{max(v):{fmt}})" if v else "n/a"
+    if not v:
+        return "n/a"
+    lo, hi = f"{min(v):{fmt}}", f"{max(v):{fmt}}"
+    return f"{np.median(v):{fmt}} ({lo}{' to ' if min(v) < 0 else '-'}{hi})"
 
 
 def holm(pvalues: list[float]) -> list[float]:
