@@ -124,7 +124,7 @@ def test_claim_3_table_names_each_departure_and_its_comparison(tmp_path):
     lines = report.report(tmp_path).splitlines()
     torque = next(x for x in lines if "75 -> 60" in x)
     assert "**3 of 6**" in torque and "9 of 12 (arm 1 at 150)" in torque and "| -0.25 |" in torque, torque
-    assert torque.startswith("| 7 |") and torque.endswith("(Holm) |")
+    assert torque.startswith("| 7 |") and torque.endswith("(Holm over 1 of 4 so far) |")
     world = next(x for x in lines if x.startswith("| 3 vs 1 |"))
     assert "friction 0.2 -> 0" in world and "**4 of 8**" in world and "12 of 12 (arm 1)" in world and "| -0.50 |" in world, world
 

@@ -312,11 +312,13 @@ def claim3_lines(rows: dict, walkers: dict, control: list[dict], done: dict) -> 
     cx = sum(bool(r["walker_5000"]) for r in control)
     tests = [(k, len(walkers[k]), len(rows[k])) for k in (6, 7, 8, 9) if rows[k]]
     raw = [fisher_exact([[x, n - x], [cx, len(control) - cx]])[1] for _, x, n in tests] if control else []
+    # Holm's family is the four reversals; until all four are in, the correction covers those that are.
+    family = "Holm" if all(done[k] for k in (6, 7, 8, 9)) else f"Holm over {len(tests)} of 4 so far"
     for (k, x, n), p in zip(tests, holm(raw) if raw else [math.nan] * len(tests)):
         diff = x / n - (cx / len(control) if control else math.nan)
         what, paper = REVERSALS[k]
         out.append(f"| {k}{'' if done[k] else ' (interim)'} | {what} | {paper} | {count(x, n)} | "
-                   f"{cx} of {len(control)} (arm 1 at 150) | {diff:+.2f} | {p:.3f} (Holm) |")
+                   f"{cx} of {len(control)} (arm 1 at 150) | {diff:+.2f} | {p:.3f} ({family}) |")
     for k, base, what, paper in WORLD_REVERSALS:
         if rows[k] and rows[base]:
             x, n, bx, bn = len(walkers[k]), len(rows[k]), len(walkers[base]), len(rows[base])
