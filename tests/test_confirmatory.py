@@ -207,7 +207,6 @@ def test_a_committed_class_row_is_what_classifying_its_champion_gives(monkeypatc
     from studies.confirmatory.classify import classify
 
     monkeypatch.chdir(REPO)  # the rows name their champions relative to the repository
-
     path = REPO / "results" / "confirmatory" / "c2_decoupled_spin0" / "replicate-00" / "best.h5"
     kept = report._raw(path.parent.parent / "classes.csv")[str(path.relative_to(REPO))]
     made = classify(path.relative_to(REPO))

@@ -24,8 +24,7 @@ from scipy.stats import binomtest
 
 from bipedga import episode
 from bipedga.plots import save_figure
-from bipedga.spec import spec_from_text
-from bipedga.store import read_champion
+from bipedga.replay import load_champion
 from studies.confirmatory.classify import STEPS_A
 from studies.confirmatory.report import ARMS, PAPER, read_rows
 
@@ -71,8 +70,7 @@ def walkers_figure(root: Path) -> Figure:
 
 def rerun_path(path: Path) -> tuple[np.ndarray, str]:
     """The waist path (x, y) of a champion's re-run A, and how it stopped."""
-    champ = read_champion(path, with_trajectory=False)
-    spec = spec_from_text(champ.spec_text, source=str(path))
+    champ, spec = load_champion(path)
     r = episode.evaluate(spec, champ.genome, record=True, steps=STEPS_A)
     return np.asarray(r.trajectory["waist_position"])[:, :2], r.stop_name
 

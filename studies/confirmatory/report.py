@@ -190,7 +190,7 @@ def report(root: Path) -> str:
         if not rs:
             lines.append(f"| 1: {'decoupled' if k == 1 else 'global sensing'} walks | {pw} of {pn} | not run yet | - |")
             continue
-        p = fisher_exact([[x, len(rs) - x], [pw, pn - pw]])[1]
+        p = fisher_p(x, len(rs), pw, pn)
         c = binomtest(x, len(rs)).proportion_ci(method="exact")
         inside = c.low <= pw / pn <= c.high
         verdict = ("interim" if not done[k] else "reproduces" if x >= 7 else "partly reproduces" if x >= 1 else "contradicts")
@@ -220,11 +220,16 @@ def _formers(rows: dict) -> dict[int, list[dict]]:
     return {k: [r for r in rows[k] if r["gait_former"]] for k in (3, 4, 5)}
 
 
+def fisher_p(x: int, n: int, y: int, m: int) -> float:
+    """Section 5's count test: Fisher's exact, two-sided, of x of n against y of m."""
+    return float(fisher_exact([[x, n - x], [y, m - y]])[1])
+
+
 def _fisher(a: list[dict], b: list[dict], key: str) -> str:
     """Fisher's exact test (two-sided) of how many rows of a and of b have `key`, with the difference of proportions."""
     xa, xb = sum(bool(r[key]) for r in a), sum(bool(r[key]) for r in b)
-    p = fisher_exact([[xa, len(a) - xa], [xb, len(b) - xb]])[1]
-    return f"{xa} of {len(a)} against {xb} of {len(b)}, difference {xa / len(a) - xb / len(b):+.2f}, Fisher p = {p:.3g}"
+    return (f"{xa} of {len(a)} against {xb} of {len(b)}, difference {xa / len(a) - xb / len(b):+.2f}, "
+            f"Fisher p = {fisher_p(xa, len(a), xb, len(b)):.3g}")
 
 
 def _straighter(fa: list[dict], f3: list[dict]) -> float:
@@ -311,7 +316,7 @@ def claim3_lines(rows: dict, walkers: dict, control: list[dict], done: dict) -> 
            "|---|---|---|---|---|---|---|"]
     cx = sum(bool(r["walker_5000"]) for r in control)
     tests = [(k, len(walkers[k]), len(rows[k])) for k in (6, 7, 8, 9) if rows[k]]
-    raw = [fisher_exact([[x, n - x], [cx, len(control) - cx]])[1] for _, x, n in tests] if control else []
+    raw = [fisher_p(x, n, cx, len(control)) for _, x, n in tests] if control else []
     # Holm's family is the four reversals; until all four are in, the correction covers those that are.
     family = "Holm" if all(done[k] for k in (6, 7, 8, 9)) else f"Holm over {len(tests)} of 4 so far"
     for (k, x, n), p in zip(tests, holm(raw) if raw else [math.nan] * len(tests)):
@@ -322,7 +327,7 @@ def claim3_lines(rows: dict, walkers: dict, control: list[dict], done: dict) -> 
     for k, base, what, paper in WORLD_REVERSALS:
         if rows[k] and rows[base]:
             x, n, bx, bn = len(walkers[k]), len(rows[k]), len(walkers[base]), len(rows[base])
-            p = fisher_exact([[x, n - x], [bx, bn - bx]])[1]
+            p = fisher_p(x, n, bx, bn)
             tag = "" if done[k] and done[base] else " (interim)"
             out.append(f"| {k} vs {base}{tag} | {what} | {paper} | {count(x, n)} | {bx} of {bn} (arm {base}) | "
                        f"{x / n - bx / bn:+.2f} | {p:.3f} |")
