@@ -104,7 +104,7 @@ def test_claim_2_needs_the_veering_world_and_then_the_straighter_arm(tmp_path):
     arm("c2_decoupled_spin0", [0.6] * 8, formers=3, twisted=2)
     assert claim2().startswith("underpowered")
     line = next(x for x in report.report(tmp_path).splitlines() if x.startswith("| 2:"))
-    assert "gait-formers 8 of 8 against 3 of 8" in line and "twisted off 0 of 8 against 2 of 8" in line, line
+    assert "gait-formers 8 of 8 against 3 of 8" in line and "twisted-off runs 0 of 8 against 2 of 8" in line, line
 
 
 @pytest.mark.parametrize("rate, verdict", [(0.2, "reproduces"),

@@ -174,7 +174,7 @@ def report(root: Path) -> str:
              "replicates yet and decides nothing.", ""]
     lines += ["## The arms", "",
               "| arm | spec | replicates done | walkers (5000 steps) | lasting (20000) | robust (18+ of 20 twins) "
-              "| gait-formers (amendment 1; first definition) | twisted off |",
+              "| gait-formers (amendment 1; first definition) | twisted off (runs) |",
               "|---|---|---|---|---|---|---|---|"]
     for k, (name, n) in ARMS.items():
         rs = rows[k]
@@ -253,7 +253,7 @@ def claim2_line(rows: dict, done: dict) -> str:
     veers = bool(f[3]) and (np.median(h3) >= 0.4 or twists[3] > 0)
     p4, p5 = _straighter(f[4], f[3]), _straighter(f[5], f[3])
     study = (f"heading error H of gait-formers: arm 4 {med(h4)} against arm 3 {med(h3)}; {mw(h4, h3, 'less')}; "
-             f"twisted off {twists[4]} against {twists[3]}; manipulation check {'passed' if veers else 'failed'}")
+             f"twisted-off gait-formers {twists[4]} against {twists[3]}; manipulation check {'passed' if veers else 'failed'}")
     if rows[5]:
         study += f"; arm 5 against arm 3: p = {p5:.3g}" if math.isfinite(p5) else "; arm 5: no gait-formers"
     if not all(done[k] for k in (3, 4, 5)):
@@ -263,7 +263,7 @@ def claim2_line(rows: dict, done: dict) -> str:
     elif len(f[3]) < 4 or len(f[4]) < 4:
         verdict = "underpowered (fewer than 4 gait-formers in an arm)"
         study += (f"; the counts instead: gait-formers {_fisher(rows[4], rows[3], 'gait_former')}; "
-                  f"twisted off {_fisher(rows[4], rows[3], 'twisted_off')}")
+                  f"twisted-off runs {_fisher(rows[4], rows[3], 'twisted_off')}")
     elif p4 < 0.05 and twists[4] <= twists[3]:
         verdict = "reproduces"
     elif np.median(h4) < np.median(h3) or p5 < 0.05:
@@ -281,14 +281,14 @@ def claim2_detail(rows: dict) -> list[str]:
     f = _formers(rows)
     for k in (3, 4, 5):
         if rows[k]:
-            out.append(f"- arm {k}: {len(f[k])} gait-formers of {len(rows[k])}, {sum(bool(r['twisted_off']) for r in f[k])} twisted off; "
+            out.append(f"- arm {k}: {len(f[k])} of {len(rows[k])} runs form a gait, {sum(bool(r['twisted_off']) for r in f[k])} of them twist off; "
                        f"H {med([r['heading_error'] for r in f[k]])} rad, drift {med([r['drift'] for r in f[k]])} ul/ul")
     for k in (4, 5):
         if rows[k] and f[3]:
             out.append(f"- arm {k} against arm 3: H {mw([r['heading_error'] for r in f[k]], [r['heading_error'] for r in f[3]], 'less')}; "
                        f"drift {mw([r['drift'] for r in f[k]], [r['drift'] for r in f[3]], 'less')}")
             out.append(f"- arm {k} against arm 3, counts: walkers {_fisher(rows[k], rows[3], 'walker_5000')}; "
-                       f"twisted off {_fisher(rows[k], rows[3], 'twisted_off')}")
+                       f"twisted-off runs {_fisher(rows[k], rows[3], 'twisted_off')}")
     return out
 
 
