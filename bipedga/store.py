@@ -94,7 +94,10 @@ def _open(path: Path, kind: str | None, in_memory: bool = False) -> h5py.File:
     driver, which never writes back); the caller saves it with `_save`.
 
     A file that another process holds HDF5's lock on (an older bipedga writing it in place) is read
-    without the lock: writers only ever replace a file whole.
+    without the lock: writers only ever replace a file whole. To be changed in memory, it is loaded
+    without HDF5's lock too (the writers' guard is their directory's flock, _lock_directory), after
+    a shared-lock probe that fails only under such an in-place writer: a reader holding the file
+    open (a plot, `h5dump`, a notebook) must not make a resume say that an evolve runs on it.
     """
     path = Path(path)
     noun = f"{kind} file" if kind else "bipedga file"
@@ -104,15 +107,17 @@ def _open(path: Path, kind: str | None, in_memory: bool = False) -> h5py.File:
     if path.is_dir():
         raise BipedgaError(f"{path}: is a directory, expected {a_noun}")
     try:
-        memory = {"driver": "core", "backing_store": False} if in_memory else {}
         try:
-            f = h5py.File(path, "r+" if in_memory else "r", **memory)
+            f = h5py.File(path, "r")
         except OSError as exc:
             if not _locked(exc):
                 raise
             if in_memory:
                 raise BipedgaError(f"{path}: {_IN_USE}") from None
             f = h5py.File(path, "r", locking=False)
+        if in_memory:
+            f.close()
+            f = h5py.File(path, "r+", driver="core", backing_store=False, locking=False)
     except OSError as exc:
         text = str(exc).lower()
         if "truncated" in text or "eof" in text:

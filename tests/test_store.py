@@ -174,6 +174,38 @@ def test_a_writer_holds_its_replicate_directory(tmp_path):
     store.EvolutionWriter.reopen(path).close()
 
 
+def test_a_reader_holding_the_file_open_does_not_stop_a_resume(tmp_path):
+    # A plot, h5dump or notebook holding an interrupted run's file open used to make reopen
+    # (HDF5's exclusive lock for r+) say "in use by another process (is a bipedga evolve ...)".
+    path = tmp_path / "e.h5"
+    w, data = _write_evolution(path, generations=2)
+    w.close()
+    with h5py.File(path, "r") as reader:
+        assert not store.in_use(path)
+        w = store.EvolutionWriter.reopen(path)
+        w.append(2, data[0][0], data[0][1], data[0][2], data[0][3], 0, None)
+        assert reader.attrs["generations_complete"] == 2  # the reader's file is the old one, untouched
+        w.close()
+    assert store.read_evolution(path).generations == 3
+
+
+def test_a_writer_holding_hdf5s_lock_in_place_is_still_refused(tmp_path):
+    # An older bipedga (or a script) writing the file in place holds HDF5's exclusive lock, not the directory's.
+    path = tmp_path / "e.h5"
+    _write_evolution(path, generations=1)[0].close()
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, h5py; f = h5py.File(sys.argv[1], 'r+'); "
+                               "print('ready', flush=True); sys.stdin.read()", str(path)],
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline() == "ready\n"
+        assert store.in_use(path)
+        with pytest.raises(BipedgaError, match="in use by another process"):
+            store.EvolutionWriter.reopen(path)
+    finally:
+        holder.communicate("")
+    store.EvolutionWriter.reopen(path).close()
+
+
 _APPEND_FOREVER = """
 import sys
 import numpy as np
