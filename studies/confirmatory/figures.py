@@ -37,7 +37,7 @@ def _share(x: int, n: int) -> tuple[float, float, float]:
 
 
 def walkers_figure(root: Path) -> Figure:
-    fig = Figure(figsize=(8.0, 4.8), layout="constrained")
+    fig = Figure(figsize=(8.0, 5.2), layout="constrained")
     ax = fig.add_subplot()
     labels = []
     for i, (k, (name, planned)) in enumerate(ARMS.items()):
@@ -56,7 +56,7 @@ def walkers_figure(root: Path) -> Figure:
     if control:
         cx = sum(bool(r["walker_5000"]) for r in control)
         for i in range(5, 9):
-            ax.plot(cx / len(control), i - 0.25, "s", color="tab:grey", ms=5,
+            ax.plot(cx / len(control), i + 0.25, "s", color="tab:grey", ms=5,
                     label=f"claim 3's control: arm 1 at generation 150 ({cx}/{len(control)})" if i == 5 else None)
     ax.set_yticks(range(len(labels)), labels, fontsize=8)
     ax.invert_yaxis()
@@ -64,7 +64,8 @@ def walkers_figure(root: Path) -> Figure:
     ax.set_xlabel("final champions that walk 5000 steps (walker test), share of replicates")
     ax.set_title("Confirmatory study: walkers per arm (arms 1-5 at 300 generations, 6-9 at 150)", fontsize=10)
     ax.grid(axis="x", alpha=0.3)
-    ax.legend(fontsize=8, loc="lower left")
+    # Below the axes: inside, every corner covers some arm's marker (arm 9's 0 of 6 at bottom left).
+    fig.legend(fontsize=8, loc="outside lower center", ncols=3)
     return fig
 
 
@@ -99,7 +100,7 @@ def veering_figure(root: Path) -> Figure:
         if not rows:
             ax.text(0.5, 0.5, "not run yet", transform=ax.transAxes, ha="center", va="center", color="grey")
         ax.set_aspect("equal", adjustable="box")
-        done = f"{len(formers)} gait-formers of {len(rows)} (faint: the others)" if rows else "no replicate yet"
+        done = (f"{len(formers)} of {len(rows)} form a gait (faint: the others)" if rows else "no replicate yet")
         ax.set_title(f"arm {k}: {label}\n{done}", fontsize=9)
         ax.set_xlabel("forward (ul)")
         ax.grid(alpha=0.3)
