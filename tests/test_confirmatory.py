@@ -211,3 +211,16 @@ def test_a_committed_class_row_is_what_classifying_its_champion_gives(monkeypatc
     kept = report._raw(path.parent.parent / "classes.csv")[str(path.relative_to(REPO))]
     made = classify(path.relative_to(REPO))
     assert {k: str(v) if not isinstance(v, float) else repr(v) for k, v in made.items()} == kept
+
+
+def test_every_count_the_readme_reports_is_in_the_report():
+    """The README's "What it finds" quotes REPORT.md: each bold count there, with the interval
+    that follows it, is a count REPORT.md gives (so the README cannot drift from the champions)."""
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    finds = readme.split("## What it finds", 1)[1].split("\n## ", 1)[0]
+    quoted = re.findall(r"\*\*(\d+ of \d+)\*\*(?: walkers?)?(?: \(([\d.]+-[\d.]+)[;)])?", finds)
+    assert len(quoted) >= 8, quoted  # claims 1 and 2 and the four reversals at least
+    text = (REPO / "results" / "confirmatory" / "REPORT.md").read_text(encoding="utf-8")
+    for count, interval in quoted:
+        wanted = f"**{count}** ({interval})" if interval else f"**{count}**"
+        assert wanted in text, f"README quotes {wanted!r}, which REPORT.md does not give"

@@ -151,7 +151,8 @@ def test_readme_is_short_and_keeps_the_two_commands():
         assert re.search(rf"^make {target}\b", readme, flags=re.M), f"README lost `make {target}`"
 
 
-def test_readme_and_findings_say_the_results_are_exploratory():
+def test_readme_and_findings_say_which_results_are_exploratory():
+    """Both name the seed-2003 work exploratory and point to the protocol the confirmation ran by."""
     for path in (ROOT / "README.md", ROOT / "results" / "FINDINGS.md"):
         text = path.read_text(encoding="utf-8")
         assert "exploratory" in text.lower(), path
