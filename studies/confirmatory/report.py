@@ -212,6 +212,8 @@ def report(root: Path) -> str:
                          f"{med([r['left_minus_right_stance_s'] for r in ws])} | {med([r['motor_purity'] for r in ws])} | "
                          f"{med([r['step_length_ul'] for r in ws])} | {med([r['lower_leg_radius'] for r in ws])} / "
                          f"{med([r['upper_leg_radius'] for r in ws])} / {med([r['waist_radius'] for r in ws])} |")
+        elif rows[k]:  # said, not left out: a missing row would read as an arm not run
+            lines.append(f"| {k} | no walker of {len(rows[k])} | - | - | - | - | - | - | - |")
     lines += claim5_lines(walkers, done)
     return "\n".join(lines) + "\n"
 
