@@ -330,7 +330,7 @@ def test_every_shipped_sweep_validates(repo):
         assert f.stem.count("_") >= 1, f.name
     # A sweep file whose screen kept results says which resolved specs it must reproduce.
     kept = {f.name for f in files if f.name.startswith("screen") and load_sweep(f).specs is not None}
-    assert len(kept) == 32, sorted(kept)
+    assert len(kept) == 33, sorted(kept)
     # Screens run by `bipedga evolve` keep their spec files beside the sweep files.
     specs = sorted((repo / "experiments/sweeps/evolve").glob("*.yaml"))
     assert len(specs) == 7
